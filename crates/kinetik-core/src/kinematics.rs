@@ -46,8 +46,13 @@ impl Kinematics {
         debug_assert_eq!(q.len(), rig.dof());
         debug_assert_eq!(self.frames.len(), rig.link_count());
         self.frames[0] = Isometry3::identity();
+        // The frame just written, kept in registers: in a chain, joint i's parent is link i,
+        // the previous joint's child. Reading it back from `frames` instead stalls on
+        // store-to-load forwarding (perf, Panda: a quarter of the FK's samples sat on that load).
+        let mut last = Isometry3::identity();
         for (i, joint) in rig.joints().iter().enumerate() {
-            let parent = self.frames[joint.parent.index()];
+            let p = joint.parent.index();
+            let parent = if p == i { last } else { self.frames[p] };
             let v = joint_value(joint.actuation, q);
             let mut f = parent * joint.origin;
             // `f * motion(v)`, without multiplying by the motion's zero translation or identity
@@ -58,6 +63,7 @@ impl Kinematics {
                 JointKind::Fixed => {}
             }
             self.frames[i + 1] = f;
+            last = f;
         }
     }
 
