@@ -48,7 +48,7 @@ pub mod tracker;
 pub use error::{Error, Result};
 pub use kinematics::Kinematics;
 pub use location::At;
-pub use problem::{Block, Bounds, GoalId, Problem, TermId, Workspace};
+pub use problem::{Block, Bounds, GoalId, Problem, RowStructure, TermId, Workspace};
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
 pub use solver::{
     GoalTolerance, IterationRecord, RestartOptions, Restarting, SolveReport, Solver, SolverOptions, Stagnation,

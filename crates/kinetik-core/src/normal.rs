@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::linalg::{cholesky_solve, pivoted_cholesky_solve};
+use crate::linalg::{cholesky_solve, dot4 as dot, pivoted_cholesky_solve};
 use crate::problem::{Bounds, Workspace};
 
 /// Scratch for one bounded step: `A = JᵀJ`, `g = Jᵀr`, the damped system and the step.
@@ -74,24 +74,59 @@ impl NormalEquations {
         let (j, r) = (ws.jacobian(), ws.residual());
         let m = j.nrows();
         let (js, rs) = (j.as_slice(), r.as_slice());
+        let structure = ws.structure();
         for i in 0..j.ncols() {
-            self.g[i] = dot(&js[i * m..(i + 1) * m], rs);
+            let col = &js[i * m..(i + 1) * m];
+            let mut v = 0.0;
+            for &(a, b) in structure.dense_ranges() {
+                v += dot(&col[a..b], &rs[a..b]);
+            }
+            for &d in structure.diagonal_blocks() {
+                v += col[d + i] * rs[d + i];
+            }
+            self.g[i] = v;
         }
     }
 
     /// Forms `A = JᵀJ` (for [`solve`](Self::solve) and [`predicted_decrease`](Self::predicted_decrease)).
     pub fn assemble_hessian(&mut self, ws: &Workspace) {
+        let (m, n) = (ws.jacobian().nrows(), ws.jacobian().ncols());
+        // Up to 8 parameters, n as a constant: rank-one updates row by row, fully unrolled
+        // (measured 60 ns against 120 ns by column dot products for the Panda's 13×7 J).
+        let (js, a, st) = (ws.jacobian().as_slice(), self.a.as_mut_slice(), ws.structure());
+        match n {
+            1 => hessian_by_rows(js, m, 1, st, a),
+            2 => hessian_by_rows(js, m, 2, st, a),
+            3 => hessian_by_rows(js, m, 3, st, a),
+            4 => hessian_by_rows(js, m, 4, st, a),
+            5 => hessian_by_rows(js, m, 5, st, a),
+            6 => hessian_by_rows(js, m, 6, st, a),
+            7 => hessian_by_rows(js, m, 7, st, a),
+            8 => hessian_by_rows(js, m, 8, st, a),
+            _ => self.hessian_by_columns(ws),
+        }
+    }
+
+    fn hessian_by_columns(&mut self, ws: &Workspace) {
         let j = ws.jacobian();
         let (m, n) = (j.nrows(), j.ncols());
-        // Columns of J are contiguous: A[i][k] = colᵢ·colₖ, computed once per pair (A is
-        // symmetric).
+        // Columns of J are contiguous: A[i][k] = colᵢ·colₖ over the dense rows, computed once per
+        // pair (A is symmetric); the diagonal blocks add to the diagonal only.
         let js = j.as_slice();
+        let structure = ws.structure();
         for i in 0..n {
             let ci = &js[i * m..(i + 1) * m];
             for k in i..n {
-                let v = dot(ci, &js[k * m..(k + 1) * m]);
+                let ck = &js[k * m..(k + 1) * m];
+                let mut v = 0.0;
+                for &(a, b) in structure.dense_ranges() {
+                    v += dot(&ci[a..b], &ck[a..b]);
+                }
                 self.a[(i, k)] = v;
                 self.a[(k, i)] = v;
+            }
+            for &d in structure.diagonal_blocks() {
+                self.a[(i, i)] += ci[d + i] * ci[d + i];
             }
         }
     }
@@ -222,9 +257,44 @@ impl NormalEquations {
     }
 }
 
+/// `a = JᵀJ` (n×n, column-major) for n ≤ 8 from the column-major m×n `js`: a sum of rank-one
+/// updates over the dense rows (upper triangle, then mirrored) plus the diagonal blocks.
+#[inline(always)]
+fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &crate::RowStructure, a: &mut [f64]) {
+    let (js, a) = (&js[..m * n], &mut a[..n * n]);
+    a.fill(0.0);
+    let mut row = [0.0f64; 8];
+    for &(s, e) in st.dense_ranges() {
+        for r in s..e {
+            for (i, x) in row[..n].iter_mut().enumerate() {
+                *x = js[r + i * m];
+            }
+            for k in 0..n {
+                for i in 0..=k {
+                    a[i + k * n] += row[i] * row[k];
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        for &d in st.diagonal_blocks() {
+            let x = js[d + i + i * m];
+            a[i + i * n] += x * x;
+        }
+        for k in i + 1..n {
+            a[k + i * n] = a[i + k * n];
+        }
+    }
+}
+
 /// Everything a bounded least-squares solver (GN, LM) needs between iterations: two evaluation
 /// workspaces (current point and trial point, swapped on acceptance, so an accepted trial's
-/// Jacobian is never recomputed), the normal equations, and θ buffers.
+/// frames are never recomputed), the normal equations, and θ buffers.
+///
+/// Trials are evaluated without their Jacobian ([`evaluate_trial`](Self::evaluate_trial)): a
+/// rejected trial never needs it, nor does the last accepted one when the solve stops there
+/// (in tracking, one step per frame, that is every other Jacobian). The driver completes `J`
+/// from the kept frames, without FK, only when it takes another step.
 #[derive(Debug, Clone)]
 pub struct LsqBuffers {
     /// Evaluation at the current point.
@@ -237,6 +307,14 @@ pub struct LsqBuffers {
     pub q: Vec<f64>,
     /// Trial θ.
     pub trial: Vec<f64>,
+    /// Whether `ws` holds the Jacobian at `q` (else only r and the frames).
+    ws_has_jacobian: bool,
+    /// The rig whose frames at `q` are in `ws`, if they are: set when an attempt ends, so the
+    /// next solve from that same θ (a tracker's next frame) skips its first FK. Holding the
+    /// `Arc` makes pointer equality a sound identity test (the rig is immutable).
+    frames_of: Option<std::sync::Arc<crate::Rig>>,
+    /// Whether `frames_of` and `q` still describe `ws`'s frames.
+    frames_valid: bool,
 }
 
 impl LsqBuffers {
@@ -244,6 +322,28 @@ impl LsqBuffers {
     pub fn accept(&mut self) {
         std::mem::swap(&mut self.ws, &mut self.trial_ws);
         std::mem::swap(&mut self.q, &mut self.trial);
+        self.ws_has_jacobian = false;
+    }
+
+    /// Evaluates the residual at `trial` into `trial_ws` (FK and r, no Jacobian) and returns its
+    /// cost.
+    pub fn evaluate_trial(&mut self, problem: &crate::Problem) -> f64 {
+        problem.evaluate_unchecked(&self.trial, &mut self.trial_ws, false)
+    }
+
+    fn frames_of_rig(&self, problem: &crate::Problem) -> bool {
+        self.frames_of.as_ref().is_some_and(|r| std::sync::Arc::ptr_eq(r, problem.rig_arc()))
+    }
+
+    /// Makes sure `ws` holds the Jacobian at `q`, completing it from the kept frames (no FK) if
+    /// the point was accepted without it. Returns whether it had to be computed.
+    fn ensure_jacobian(&mut self, problem: &crate::Problem) -> bool {
+        if self.ws_has_jacobian {
+            return false;
+        }
+        problem.evaluate_terms_unchecked(&self.q, &mut self.ws, true);
+        self.ws_has_jacobian = true;
+        true
     }
 
     /// `‖trial − q‖`.
@@ -273,6 +373,9 @@ impl LsqScratch {
                 ne: NormalEquations::with_residuals(n, p.residual_dim()),
                 q: Vec::with_capacity(n),
                 trial: vec![0.0; n],
+                ws_has_jacobian: false,
+                frames_of: None,
+                frames_valid: false,
             },
             restart_q: Vec::with_capacity(n),
             restart_report: crate::SolveReport::default(),
@@ -289,11 +392,11 @@ impl LsqScratch {
                 && problem.check(&s.buffers.trial, &s.buffers.ws).is_ok()
         });
         if !fits {
-            *slot = Some(LsqScratch::new(problem));
+            let s = LsqScratch::new(problem);
+            problem.check(&s.buffers.trial, &s.buffers.ws)?;
+            *slot = Some(s);
         }
-        let s = slot.as_mut().expect("scratch was just created");
-        problem.check(&s.buffers.trial, &s.buffers.ws)?;
-        Ok(s)
+        Ok(slot.as_mut().expect("scratch fits or was just created"))
     }
 
     /// Runs `once` with restarts (see [`solve_with_restarts`](crate::solve_with_restarts)).
@@ -323,11 +426,6 @@ impl LsqScratch {
     }
 }
 
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
 /// What a bounded least-squares attempt needs besides the problem: the solver's name and
 /// options, when it started, and whether restarts remain (so it may be abandoned).
 #[derive(Debug, Clone, Copy)]
@@ -346,7 +444,7 @@ pub struct LsqAttempt<'a> {
 
 /// One trial of a step rule: `b.ne` holds g and the active set at the current point (cost `f`;
 /// call [`NormalEquations::assemble_hessian`] for JᵀJ), and the rule must leave
-/// the trial point in `b.trial` with its evaluation in `b.trial_ws`; it returns the trial's cost
+/// the trial point in `b.trial` with its evaluation in `b.trial_ws` (by [`LsqBuffers::evaluate_trial`]); it returns the trial's cost
 /// if the step is accepted, and the damping used (for the history). It counts its evaluations in
 /// the report it is given.
 pub type StepOutcome = (Option<f64>, f64);
@@ -366,12 +464,23 @@ pub fn run_bounded_lsq(
     use crate::{IterationRecord, Stagnation, StopRule, Termination};
     let opts = attempt.options;
     report.reset(attempt.name);
-    crate::initial_point(problem, q0, &mut b.q)?;
+    crate::initial_point(problem, q0, &mut b.trial)?;
+    // A start where the last attempt ended (tracking: θ_old) still has its frames in `ws`.
+    let same_frames = std::mem::take(&mut b.frames_valid) && b.frames_of_rig(problem) && b.q == b.trial;
+    std::mem::swap(&mut b.q, &mut b.trial);
+    b.trial.resize(b.q.len(), 0.0); // within its capacity: no allocation
     let stop = StopRule::new(opts, attempt.started);
     let bounds = problem.bounds();
-    let mut f = problem.evaluate_unchecked(&b.q, &mut b.ws, true);
+    if !same_frames {
+        b.ws.kinematics.update_unchecked(problem.rig(), &b.q);
+    }
+    // The goal test reads frames only, so it comes first: a warm start that already meets the
+    // goals needs no Jacobian, any other start needs one at once.
+    let goals_met_at_start = stop.goals_met(problem, &b.ws.kinematics);
+    let mut f = problem.evaluate_terms_unchecked(&b.q, &mut b.ws, !goals_met_at_start);
+    b.ws_has_jacobian = !goals_met_at_start;
     report.residual_evaluations += 1;
-    report.jacobian_evaluations += 1;
+    report.jacobian_evaluations += usize::from(!goals_met_at_start);
     report.initial_cost = f;
     let mut stagnation = Stagnation::new(attempt.restarts, attempt.may_abandon);
     stagnation.push(f);
@@ -380,10 +489,13 @@ pub fn run_bounded_lsq(
         Termination::NumericalFailure
     } else if f <= opts.cost_tolerance {
         Termination::CostTolerance
-    } else if stop.goals_met(problem, &b.ws.kinematics) {
+    } else if goals_met_at_start {
         Termination::GoalTolerance
     } else {
         loop {
+            if b.ensure_jacobian(problem) {
+                report.jacobian_evaluations += 1;
+            }
             // g only: the step rule forms JᵀJ itself if it needs it (the dual form does not).
             b.ne.assemble_gradient(&b.ws);
             let pg = b.ne.update_active_set(&b.q, bounds);
@@ -426,6 +538,10 @@ pub fn run_bounded_lsq(
     report.iterations = iteration;
     // `b.ws` holds the evaluation at the accepted θ, whose cost is `f`.
     report.finish_evaluated(problem, &b.q, f, &b.ws, attempt.started);
+    if !b.frames_of_rig(problem) {
+        b.frames_of = Some(problem.rig_arc().clone());
+    }
+    b.frames_valid = true;
     Ok(())
 }
 

@@ -137,6 +137,51 @@ impl Bounds {
     }
 }
 
+/// Where the rows of `J` are structurally diagonal: the blocks of the θ-only built-in terms
+/// ([`Regularization`], [`PosePrior`], [`JointLimitPenalty`]) have n rows, row i depending on
+/// θᵢ alone. Solvers use it to form `JᵀJ` and `Jᵀr` from the other ("dense") rows plus a
+/// diagonal, instead of n-long dot products over mostly zero rows (the Panda with eq. 23's
+/// regulariser: 6 dense rows of 13). `J` itself is always stored in full.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct RowStructure {
+    dense: Vec<(usize, usize)>,
+    diagonal: Vec<usize>,
+    rows: usize,
+}
+
+impl RowStructure {
+    /// All `m` rows dense.
+    pub fn dense(m: usize) -> Self {
+        let mut s = RowStructure::default();
+        s.push(m, false);
+        s
+    }
+
+    /// Appends a block of `dim` rows (diagonal: n rows, row i on θᵢ only).
+    fn push(&mut self, dim: usize, diagonal: bool) {
+        let start = self.rows;
+        if diagonal {
+            self.diagonal.push(start);
+        } else if dim > 0 {
+            match self.dense.last_mut() {
+                Some(last) if last.1 == start => last.1 += dim,
+                _ => self.dense.push((start, start + dim)),
+            }
+        }
+        self.rows += dim;
+    }
+
+    /// Half-open row ranges `[start, end)` of the dense rows, in order.
+    pub fn dense_ranges(&self) -> &[(usize, usize)] {
+        &self.dense
+    }
+
+    /// First rows of the diagonal blocks (each n rows long).
+    pub fn diagonal_blocks(&self) -> &[usize] {
+        &self.diagonal
+    }
+}
+
 /// Caller-owned buffers for evaluating a [`Problem`]: link frames, `r` and `J`.
 #[derive(Debug, Clone)]
 pub struct Workspace {
@@ -144,6 +189,7 @@ pub struct Workspace {
     pub kinematics: Kinematics,
     residual: DVector<f64>,
     jacobian: DMatrix<f64>,
+    structure: RowStructure,
 }
 
 impl Workspace {
@@ -154,6 +200,7 @@ impl Workspace {
             kinematics: Kinematics::new(rig),
             residual: DVector::zeros(m),
             jacobian: DMatrix::zeros(m, rig.dof()),
+            structure: RowStructure::dense(m),
         }
     }
 
@@ -173,6 +220,11 @@ impl Workspace {
     pub fn jacobian(&self) -> &DMatrix<f64> {
         &self.jacobian
     }
+
+    /// Which rows of the Jacobian are diagonal blocks.
+    pub fn structure(&self) -> &RowStructure {
+        &self.structure
+    }
 }
 
 /// The IK problem: a stateless stack of residual blocks over one rig, plus hard bounds.
@@ -189,6 +241,7 @@ pub struct Problem {
     goal_blocks: Vec<usize>,
     rows: usize,
     bounds: Bounds,
+    structure: RowStructure,
 }
 
 impl Problem {
@@ -196,7 +249,15 @@ impl Problem {
     pub fn new(rig: impl Into<Arc<Rig>>) -> Self {
         let rig = rig.into();
         let bounds = Bounds::from_rig(&rig);
-        Problem { rig, blocks: Vec::new(), offsets: Vec::new(), goal_blocks: Vec::new(), rows: 0, bounds }
+        Problem {
+            rig,
+            blocks: Vec::new(),
+            offsets: Vec::new(),
+            goal_blocks: Vec::new(),
+            rows: 0,
+            bounds,
+            structure: RowStructure::default(),
+        }
     }
 
     /// The rig.
@@ -257,7 +318,12 @@ impl Problem {
     fn push(&mut self, block: Block) -> Result<usize> {
         block.term().validate(&self.rig)?;
         self.offsets.push(self.rows);
-        self.rows += block.term().dim();
+        let dim = block.term().dim();
+        // Validated above: these blocks have n rows, row i on θᵢ alone.
+        let diagonal =
+            matches!(block, Block::Regularization(_) | Block::PosePrior(_) | Block::JointLimitPenalty(_)) && dim > 0;
+        self.structure.push(dim, diagonal);
+        self.rows += dim;
         self.blocks.push(block);
         Ok(self.blocks.len() - 1)
     }
@@ -347,7 +413,13 @@ impl Problem {
             kinematics: Kinematics::new(&self.rig),
             residual: DVector::zeros(self.rows),
             jacobian: DMatrix::zeros(self.rows, self.dof()),
+            structure: self.structure.clone(),
         }
+    }
+
+    /// Which rows of this problem's Jacobian are diagonal blocks.
+    pub fn structure(&self) -> &RowStructure {
+        &self.structure
     }
 
     /// Checks `q` and that `ws` was made for this problem's current shape.
@@ -360,6 +432,7 @@ impl Problem {
             || ws.jacobian.nrows() != self.rows
             || ws.jacobian.ncols() != self.dof()
             || ws.kinematics.frames().len() != self.rig.link_count()
+            || ws.structure != self.structure
         {
             return Err(Error::WorkspaceMismatch {
                 ws_rows: ws.residual.len(),
@@ -383,8 +456,15 @@ impl Problem {
     /// [`evaluate`](Self::evaluate) without the checks, for solvers that ran
     /// [`check`](Self::check) once at setup. Wrong sizes panic (index out of bounds).
     pub fn evaluate_unchecked(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
-        let Workspace { kinematics, residual, jacobian } = ws;
-        kinematics.update_unchecked(&self.rig, q);
+        ws.kinematics.update_unchecked(&self.rig, q);
+        self.evaluate_terms_unchecked(q, ws, with_jacobian)
+    }
+
+    /// The terms' part of [`evaluate_unchecked`](Self::evaluate_unchecked): `r` (and `J`) from
+    /// the link frames already in `ws`, which must be those of `q` (no FK). A solver that
+    /// evaluated a trial point without its Jacobian calls this once it knows it needs `J` there.
+    pub fn evaluate_terms_unchecked(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
+        let Workspace { kinematics, residual, jacobian, .. } = ws;
         let ctx = EvalContext { rig: &self.rig, q, kinematics };
         if with_jacobian {
             jacobian.as_mut_slice().fill(0.0); // a memset (DMatrix::fill walks elements)

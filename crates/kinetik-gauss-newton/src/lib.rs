@@ -135,9 +135,8 @@ fn solve_once(
             }
             bounds.project(&mut b.trial);
             let dir: f64 = (0..b.q.len()).map(|i| b.ne.g[i] * (b.trial[i] - b.q[i])).sum();
-            let ft = problem.evaluate_unchecked(&b.trial, &mut b.trial_ws, true);
+            let ft = b.evaluate_trial(problem);
             report.residual_evaluations += 1;
-            report.jacobian_evaluations += 1;
             // ∇f = 2g, so the Armijo condition reads f(θ(α)) ≤ f + c₁·2gᵀ(θ(α) − θ).
             if ft.is_finite() && ft < f && ft <= f + opts.armijo * 2.0 * dir {
                 return (Some(ft), 0.0);

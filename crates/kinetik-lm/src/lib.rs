@@ -202,9 +202,8 @@ fn solve_once(
                 // Reuse `step` to hold the projected step s = trial − q for the model.
                 b.ne.step[i] = b.trial[i] - b.q[i];
             }
-            let ft = problem.evaluate_unchecked(&b.trial, &mut b.trial_ws, true);
+            let ft = b.evaluate_trial(problem);
             report.residual_evaluations += 1;
-            report.jacobian_evaluations += 1;
             let decreased = ft.is_finite() && ft < f;
             match opts.damping {
                 Damping::Nielsen { .. } => {

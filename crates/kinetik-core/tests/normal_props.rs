@@ -1,0 +1,120 @@
+//! The normal equations the solvers form, against nalgebra's own products, and the fast
+//! factorisation against nalgebra's Cholesky. The solvers form `JᵀJ` and `Jᵀr` from the dense
+//! rows plus the diagonal of the θ-only blocks, with unrolled kernels up to 8 parameters and
+//! column dot products above; the reference here is the full `J.transpose() * J` of the stored
+//! Jacobian, whatever the block order, size or structure.
+
+mod common;
+
+use common::rig_and_q;
+use kinetik_core::kinematics::link_pose;
+use kinetik_core::linalg::cholesky_solve;
+use kinetik_core::nalgebra::{DMatrix, DVector, Point3};
+use kinetik_core::normal::NormalEquations;
+use kinetik_core::{GaussianPrior, Goal, JointLimitPenalty, LinkId, PosePrior, Problem, Regularization};
+use proptest::prelude::*;
+
+/// Adds block `kind` (0 pose goal, 1 position goal, 2 regularisation, 3 pose prior, 4 soft
+/// limits, 5 Gaussian prior) to `p`.
+fn add_block(p: &mut Problem, kind: u8, q: &[f64]) {
+    let rig = p.rig().clone();
+    let n = rig.dof();
+    let tip = LinkId::new(rig.link_count() - 1);
+    let shifted: Vec<f64> = q.iter().map(|x| x + 0.3).collect();
+    match kind {
+        0 => {
+            let target = link_pose(&rig, tip, &shifted).unwrap();
+            p.add_goal(Goal::pose(tip, target)).unwrap();
+        }
+        1 => {
+            let mid = LinkId::new(rig.link_count() / 2);
+            let t = link_pose(&rig, mid, &shifted).unwrap();
+            p.add_goal(Goal::position(mid, Point3::from(t.translation.vector)).with_weight(2.0)).unwrap();
+        }
+        2 => {
+            let w: Vec<f64> = (0..n).map(|i| 0.1 + 0.05 * i as f64).collect();
+            p.add_regularization(Regularization::new(w, vec![0.2; n])).unwrap();
+        }
+        3 => {
+            p.add_pose_prior(PosePrior::nearest(vec![vec![1.0; n], vec![-1.0; n]], 0.3)).unwrap();
+        }
+        4 => {
+            // Tight limits, so that some rows are active (non-zero) at q.
+            p.add_joint_limit_penalty(JointLimitPenalty::new(vec![-0.5; n], vec![0.5; n], 1e-2)).unwrap();
+        }
+        _ => {
+            let cov: Vec<f64> =
+                (0..n * n).map(|k| if k / n == k % n { 1.0 } else { 0.3 / (1.0 + (k / n + k % n) as f64) }).collect();
+            p.add_gaussian_prior(GaussianPrior::new(vec![0.1; n], &cov, 0.5).unwrap()).unwrap();
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn normal_equations_equal_full_products(
+        (rig, q) in rig_and_q(12),
+        kinds in prop::collection::vec(0u8..6, 1..6),
+    ) {
+        let mut p = Problem::new(rig.clone());
+        for &k in &kinds {
+            add_block(&mut p, k, &q);
+        }
+        let mut ws = p.workspace();
+        p.evaluate(&q, &mut ws, true).unwrap();
+        let j = ws.jacobian().clone();
+        let r = ws.residual().clone();
+        let (a_ref, g_ref) = (j.transpose() * &j, j.transpose() * &r);
+        let mut ne = NormalEquations::new(rig.dof());
+        ne.assemble(&ws);
+        let scale = 1.0 + a_ref.amax();
+        let da = (&ne.a - &a_ref).amax();
+        let dg = (&ne.g - &g_ref).amax();
+        prop_assert!(da <= 1e-12 * scale, "JᵀJ off by {da} (n {}, blocks {kinds:?})", rig.dof());
+        prop_assert!(dg <= 1e-12 * (1.0 + g_ref.amax()), "Jᵀr off by {dg} (n {}, blocks {kinds:?})", rig.dof());
+        // Symmetric by construction, exactly.
+        prop_assert_eq!(&ne.a, &ne.a.transpose());
+    }
+
+    #[test]
+    fn fast_factorisation_matches_nalgebra_cholesky(
+        n in 1usize..14,
+        entries in prop::collection::vec(-1.0f64..1.0, 14 * 20),
+        rhs in prop::collection::vec(-1.0f64..1.0, 14),
+        ridge in 1e-6f64..1.0,
+    ) {
+        let m = n + 3;
+        let j = DMatrix::from_fn(m, n, |r, c| entries[r * n + c]);
+        let a0 = j.transpose() * &j + DMatrix::identity(n, n) * ridge;
+        let b0 = DVector::from_fn(n, |i, _| rhs[i]);
+        let reference = a0.clone().cholesky().expect("SPD by construction").solve(&b0);
+        let (mut a, mut x) = (a0.clone(), b0.clone());
+        prop_assert!(cholesky_solve(&mut a, &mut x, 1e-14));
+        let cond = a0.clone().symmetric_eigenvalues().amax() / ridge;
+        let d = (&x - &reference).amax();
+        prop_assert!(d <= 1e-13 * cond * (1.0 + reference.amax()), "n {n}: off by {d}, cond {cond:e}");
+    }
+}
+
+/// A workspace made for another block layout of the same shape is refused, not misread: the
+/// solvers' scratch is reused across problems, and the structure decides how `JᵀJ` is formed.
+#[test]
+fn workspace_of_another_layout_is_refused() {
+    let rig = kinetik_core::rigs::panda();
+    let n = rig.dof();
+    let tip = rig.link_id(kinetik_core::rigs::TIP).unwrap();
+    let target = link_pose(&rig, tip, &rig.mid_pose()).unwrap();
+    let mut a = Problem::new(rig.clone());
+    a.add_goal(Goal::pose(tip, target)).unwrap();
+    a.add_regularization(Regularization::toward_zero(n, 1e-3)).unwrap();
+    let mut b = Problem::new(rig.clone());
+    b.add_goal(Goal::pose(tip, target)).unwrap();
+    let cov: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { 1.0 } else { 0.0 }).collect();
+    b.add_gaussian_prior(GaussianPrior::new(vec![0.0; n], &cov, 1e-3).unwrap()).unwrap();
+    assert_eq!(a.residual_dim(), b.residual_dim());
+    let q = rig.mid_pose();
+    assert!(b.check(&q, &a.workspace()).is_err());
+    assert!(a.check(&q, &a.workspace()).is_ok());
+}
