@@ -426,9 +426,12 @@ pub struct RestartOptions {
     /// While restarts remain, an attempt is abandoned when its cost is above
     /// `position_tolerance²` and fell by less than [`stagnation_ratio`](Self::stagnation_ratio)
     /// over this many iterations: it is heading for a local minimum, and a fresh start is cheaper
-    /// than converging to it. 0 turns this off. Default 4.
+    /// than converging to it. 0 turns this off. Default 2: measured best of 1–6 together with
+    /// the ratio below (docs/benchmarks.md: native LM from the zero pose of the Panda, 5000
+    /// targets, two seeds, mean evaluations per solve 32.8 with the earlier 4 and 0.9, 27.6 with
+    /// 2 and 0.7, at the same success).
     pub stagnation_window: usize,
-    /// See [`stagnation_window`](Self::stagnation_window). Default 0.9 (less than 10 % decrease).
+    /// See [`stagnation_window`](Self::stagnation_window). Default 0.7 (less than 30 % decrease).
     pub stagnation_ratio: f64,
 }
 
@@ -439,8 +442,8 @@ impl Default for RestartOptions {
             seed: 0,
             position_tolerance: 1e-4,
             rotation_tolerance: 1e-3,
-            stagnation_window: 4,
-            stagnation_ratio: 0.9,
+            stagnation_window: 2,
+            stagnation_ratio: 0.7,
         }
     }
 }

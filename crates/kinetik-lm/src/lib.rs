@@ -141,6 +141,12 @@ impl Solver for LevenbergMarquardt {
     }
 }
 
+/// Factor on the fixed rules' λ after each rejected trial. Measured (docs/benchmarks.md,
+/// 2026-12-13, Panda and UR5 pose targets from the zero pose, 5000 targets, two seeds): 5 took
+/// the median solve from 18 to 16 evaluations and the mean from 32.8 to 27.6 against 10, at
+/// equal success; 3 and 30 were worse.
+const SAFEGUARD_BOOST: f64 = 5.0;
+
 /// Floor of a Marquardt scale entry relative to the largest diagonal, so a parameter that does
 /// not move any residual (a zero column of J) is still damped.
 const SCALE_FLOOR: f64 = 1e-9;
@@ -225,7 +231,7 @@ fn solve_once(
                         return (Some(ft), used_lambda);
                     }
                     // Safeguard: more damping, and some even where the rule gives λ = 0.
-                    boost *= 10.0;
+                    boost *= SAFEGUARD_BOOST;
                     extra = if extra == 0.0 { 1e-9 * max_diag.max(1e-12) } else { extra * 10.0 };
                 }
             }
