@@ -3,9 +3,11 @@
 //! At θ with residual r and Jacobian J, the local model is `f(θ + s) ≈ ‖r + J s‖²`, whose
 //! minimiser solves `(JᵀJ) s = −Jᵀr`. With bounds, parameters sitting on a bound whose gradient
 //! pushes them outwards form the *active set*: they are held at the bound (their rows and columns
-//! eliminated) and the step is computed for the free ones, then projected onto the box. This is
-//! the projected-Newton scheme of Bertsekas (1982) on the Gauss-Newton Hessian; the maths is in
-//! `docs/design.md` ("Bounded steps").
+//! eliminated) and the step is computed for the free ones — the projected-Newton scheme of
+//! Bertsekas (1982) on the Gauss-Newton Hessian. A free parameter whose step would cross a bound
+//! is then *pinned* onto it and the others re-solved given that move
+//! ([`NormalEquations::solve_in_box`]), so the step stays in the box and is the model's minimiser
+//! on the face it reaches; the maths is in `docs/design.md` ("Bounded steps").
 
 use nalgebra::{DMatrix, DVector};
 
@@ -23,6 +25,10 @@ pub struct NormalEquations {
     pub step: DVector<f64>,
     /// `active[i]`: parameter i is held at its bound for this step.
     pub active: Vec<bool>,
+    /// `pinned[i]`: parameter i moves exactly onto a bound it would otherwise cross, by
+    /// `pinned_step[i]` (see [`solve_in_box`](Self::solve_in_box)).
+    pinned: Vec<bool>,
+    pinned_step: Vec<f64>,
     h: DMatrix<f64>,
     perm: Vec<usize>,
     /// m×m system of the dual form (see [`solve_dual`](Self::solve_dual)), and its right side.
@@ -43,6 +49,8 @@ impl NormalEquations {
             g: DVector::zeros(n),
             step: DVector::zeros(n),
             active: vec![false; n],
+            pinned: vec![false; n],
+            pinned_step: vec![0.0; n],
             h: DMatrix::zeros(n, n),
             perm: vec![0; n],
             k: DMatrix::zeros(m, m),
@@ -71,6 +79,25 @@ impl NormalEquations {
 
     /// Forms `g = Jᵀr` only (what the active set and the gradient test need).
     pub fn assemble_gradient(&mut self, ws: &Workspace) {
+        let (j, r) = (ws.jacobian(), ws.residual());
+        let m = j.nrows();
+        let (js, rs) = (j.as_slice(), r.as_slice());
+        let structure = ws.structure();
+        let g = self.g.as_mut_slice();
+        match g.len() {
+            1 => gradient_by_rows(js, rs, m, 1, structure, g),
+            2 => gradient_by_rows(js, rs, m, 2, structure, g),
+            3 => gradient_by_rows(js, rs, m, 3, structure, g),
+            4 => gradient_by_rows(js, rs, m, 4, structure, g),
+            5 => gradient_by_rows(js, rs, m, 5, structure, g),
+            6 => gradient_by_rows(js, rs, m, 6, structure, g),
+            7 => gradient_by_rows(js, rs, m, 7, structure, g),
+            8 => gradient_by_rows(js, rs, m, 8, structure, g),
+            _ => self.gradient_by_columns(ws),
+        }
+    }
+
+    fn gradient_by_columns(&mut self, ws: &Workspace) {
         let (j, r) = (ws.jacobian(), ws.residual());
         let m = j.nrows();
         let (js, rs) = (j.as_slice(), r.as_slice());
@@ -144,8 +171,17 @@ impl NormalEquations {
         debug_assert_eq!(self.y.len(), m);
         let js = j.as_slice();
         self.k.as_mut_slice().fill(0.0);
+        // Pinned columns move by their fixed step: the free ones then see r + J_P s_P.
+        for (b, y) in self.y.iter_mut().enumerate() {
+            *y = -r[b];
+        }
+        for c in (0..n).filter(|&c| self.pinned[c]) {
+            for (y, &jc) in self.y.iter_mut().zip(&js[c * m..(c + 1) * m]) {
+                *y -= jc * self.pinned_step[c];
+            }
+        }
         for c in 0..n {
-            if self.active[c] {
+            if self.active[c] || self.pinned[c] {
                 continue;
             }
             let col = &js[c * m..(c + 1) * m];
@@ -163,14 +199,19 @@ impl NormalEquations {
             for a in b + 1..m {
                 self.k[(b, a)] = self.k[(a, b)];
             }
-            self.y[b] = -r[b];
         }
         if !cholesky_solve(&mut self.k, &mut self.y, rel_tol) {
             return false;
         }
         let ys = self.y.as_slice();
         for c in 0..n {
-            self.step[c] = if self.active[c] { 0.0 } else { dot(&js[c * m..(c + 1) * m], ys) };
+            self.step[c] = if self.pinned[c] {
+                self.pinned_step[c]
+            } else if self.active[c] {
+                0.0
+            } else {
+                dot(&js[c * m..(c + 1) * m], ys)
+            };
         }
         true
     }
@@ -218,23 +259,68 @@ impl NormalEquations {
             self.form_system(&damping);
             pivoted_cholesky_solve(&mut self.h, &mut self.step, &mut self.perm, rel_tol)
         };
-        rank - self.active.iter().filter(|a| **a).count().min(rank)
+        let fixed = (0..n).filter(|&i| self.active[i] || self.pinned[i]).count();
+        rank - fixed.min(rank)
     }
 
-    /// `h = A + diag(d)` with active parameters eliminated, and `step = −g` (0 where active).
-    fn form_system(&mut self, damping: &impl Fn(usize, f64) -> f64) {
-        let n = self.dim();
-        self.h.as_mut_slice().copy_from_slice(self.a.as_slice());
-        for i in 0..n {
-            if self.active[i] {
-                self.h.row_mut(i).fill(0.0);
-                self.h.column_mut(i).fill(0.0);
-                self.h[(i, i)] = 1.0;
-                self.step[i] = 0.0;
-            } else {
-                self.h[(i, i)] += damping(i, self.a[(i, i)]);
-                self.step[i] = -self.g[i];
+    /// Makes the step stay in the box without projecting it afterwards. `solve_once` fills
+    /// [`step`](Self::step) (by [`solve`](Self::solve) or [`solve_dual`](Self::solve_dual));
+    /// every free parameter whose step would cross a bound is then *pinned*: moved exactly onto
+    /// that bound, while the others are solved again given that move (the same damped model,
+    /// restricted to the face of the box the step reaches). Repeats until no free parameter
+    /// crosses (at most n rounds). Clipping the step after the fact instead bends it away from
+    /// the model's minimiser, so the model no longer predicts the trial and steps get rejected:
+    /// measured on the Panda from the zero pose (joint 4 starts on its upper limit), with 50
+    /// restarts over 5000 targets, pinning took LM's mean evaluations per solve from 27.5 to 22.4
+    /// (median 16 → 15) at the same success (docs/design.md, "Bounded steps").
+    pub fn solve_in_box(&mut self, q: &[f64], bounds: &Bounds, mut solve_once: impl FnMut(&mut Self)) {
+        self.pinned.fill(false);
+        solve_once(self);
+        for _ in 0..self.dim() {
+            let mut crossed = false;
+            for (i, &qi) in q.iter().enumerate() {
+                if self.active[i] || self.pinned[i] {
+                    continue;
+                }
+                let (l, u) = (bounds.lower()[i], bounds.upper()[i]);
+                let t = qi + self.step[i];
+                if t < l || t > u {
+                    self.pinned[i] = true;
+                    self.pinned_step[i] = if t < l { l - qi } else { u - qi };
+                    crossed = true;
+                }
             }
+            if !crossed {
+                return;
+            }
+            solve_once(self);
+        }
+    }
+
+    /// `h = A + diag(d)` with active and pinned parameters eliminated, and the right side
+    /// `−g − A_{·P} s_P` (the pinned moves' effect on the free parameters); the eliminated rows
+    /// are identity rows whose solution is their fixed step (0 where active).
+    fn form_system(&mut self, damping: &impl Fn(usize, f64) -> f64) {
+        let parts = SystemParts {
+            h: self.h.as_mut_slice(),
+            a: self.a.as_slice(),
+            step: self.step.as_mut_slice(),
+            g: self.g.as_slice(),
+            active: &self.active,
+            pinned: &self.pinned,
+            pinned_step: &self.pinned_step,
+        };
+        // n as a constant up to 8, as for the factorisation (the loops unroll).
+        match self.g.len() {
+            1 => parts.form(1, damping),
+            2 => parts.form(2, damping),
+            3 => parts.form(3, damping),
+            4 => parts.form(4, damping),
+            5 => parts.form(5, damping),
+            6 => parts.form(6, damping),
+            7 => parts.form(7, damping),
+            8 => parts.form(8, damping),
+            n => parts.form(n, damping),
         }
     }
 
@@ -254,6 +340,50 @@ impl NormalEquations {
     /// `gᵀs` (half the directional derivative of f along s).
     pub fn g_dot(&self, s: &[f64]) -> f64 {
         self.g.iter().zip(s).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// The buffers [`NormalEquations::form_system`] reads and writes, borrowed apart.
+struct SystemParts<'a> {
+    h: &'a mut [f64],
+    a: &'a [f64],
+    step: &'a mut [f64],
+    g: &'a [f64],
+    active: &'a [bool],
+    pinned: &'a [bool],
+    pinned_step: &'a [f64],
+}
+
+impl SystemParts<'_> {
+    #[inline(always)]
+    fn form(self, n: usize, damping: &impl Fn(usize, f64) -> f64) {
+        let (h, a, step, g) = (&mut self.h[..n * n], &self.a[..n * n], &mut self.step[..n], &self.g[..n]);
+        let (active, pinned, pinned_step) = (&self.active[..n], &self.pinned[..n], &self.pinned_step[..n]);
+        h.copy_from_slice(a);
+        for (s, gi) in step.iter_mut().zip(g) {
+            *s = -gi;
+        }
+        // The pinned moves' effect on the free parameters, a column of A at a time.
+        for j in 0..n {
+            if pinned[j] {
+                let sj = pinned_step[j];
+                for (s, aij) in step.iter_mut().zip(&a[j * n..(j + 1) * n]) {
+                    *s -= aij * sj;
+                }
+            }
+        }
+        for i in 0..n {
+            if active[i] || pinned[i] {
+                for k in 0..n {
+                    h[i + k * n] = 0.0;
+                    h[k + i * n] = 0.0;
+                }
+                h[i + i * n] = 1.0;
+                step[i] = if pinned[i] { pinned_step[i] } else { 0.0 };
+            } else {
+                h[i + i * n] += damping(i, a[i + i * n]);
+            }
+        }
     }
 }
 
@@ -283,6 +413,27 @@ fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &crate::RowStructure, a: 
         }
         for k in i + 1..n {
             a[k + i * n] = a[i + k * n];
+        }
+    }
+}
+
+/// `g = Jᵀr` for n ≤ 8, like [`hessian_by_rows`]: row by row over the dense rows, then the
+/// diagonal blocks.
+#[inline(always)]
+fn gradient_by_rows(js: &[f64], rs: &[f64], m: usize, n: usize, st: &crate::RowStructure, g: &mut [f64]) {
+    let (js, rs, g) = (&js[..m * n], &rs[..m], &mut g[..n]);
+    g.fill(0.0);
+    for &(s, e) in st.dense_ranges() {
+        for r in s..e {
+            let x = rs[r];
+            for (i, gi) in g.iter_mut().enumerate() {
+                *gi += js[r + i * m] * x;
+            }
+        }
+    }
+    for &d in st.diagonal_blocks() {
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi += js[d + i + i * m] * rs[d + i];
         }
     }
 }

@@ -78,6 +78,66 @@ proptest! {
         prop_assert_eq!(&ne.a, &ne.a.transpose());
     }
 
+    /// A step kept in the box by pinning: inside the bounds before any projection, pinned
+    /// parameters exactly on a bound, and for every other free parameter the damped model's
+    /// gradient `[(JᵀJ + λI) s + Jᵀr]ᵢ` zero (checked with nalgebra's products): the step is the
+    /// model's minimiser on the face of the box it reaches. The dual form gives the same step.
+    #[test]
+    fn steps_in_the_box_minimise_the_model_on_their_face(
+        (rig, q) in rig_and_q(10),
+        kinds in prop::collection::vec(0u8..6, 1..4),
+        widths in prop::collection::vec((0.0f64..0.3, 0.0f64..0.3), 10),
+        lambda in 1e-6f64..1.0,
+    ) {
+        let n = rig.dof();
+        let mut p = Problem::new(rig.clone());
+        for &k in &kinds {
+            add_block(&mut p, k, &q);
+        }
+        // Narrow bounds around q (some touching it), so that steps cross them.
+        for i in 0..n {
+            let (below, above) = widths[i];
+            p.set_bounds(i, q[i] - below, q[i] + above).unwrap();
+        }
+        let mut ws = p.workspace();
+        p.evaluate(&q, &mut ws, true).unwrap();
+        let (j, r) = (ws.jacobian().clone(), ws.residual().clone());
+        let (a, g) = (j.transpose() * &j, j.transpose() * &r);
+        let m = p.residual_dim();
+        let mut ne = NormalEquations::with_residuals(n, m);
+        ne.assemble(&ws);
+        ne.update_active_set(&q, p.bounds());
+        let active = ne.active.clone();
+        ne.solve_in_box(&q, p.bounds(), |ne| {
+            ne.solve(|_, _| lambda, 1e-14);
+        });
+        let s = ne.step.clone();
+        let (lo, hi) = (p.bounds().lower(), p.bounds().upper());
+        let model_grad = (&a + DMatrix::identity(n, n) * lambda) * &s + &g;
+        let scale = 1e-9 * (1.0 + a.amax() * s.amax() + g.amax());
+        for i in 0..n {
+            let t = q[i] + s[i];
+            prop_assert!(t >= lo[i] - 1e-12 && t <= hi[i] + 1e-12, "dof {i}: {t} outside [{}, {}]", lo[i], hi[i]);
+            let on_bound = (t - lo[i]).abs() <= 1e-12 || (t - hi[i]).abs() <= 1e-12;
+            if active[i] {
+                prop_assert_eq!(s[i], 0.0);
+            } else if !on_bound {
+                prop_assert!(model_grad[i].abs() <= scale, "dof {i}: model gradient {} (λ {lambda})", model_grad[i]);
+            }
+        }
+        // The dual form with the same pins (when it is well posed) gives the same step.
+        let mut dual = NormalEquations::with_residuals(n, m);
+        dual.assemble(&ws);
+        dual.update_active_set(&q, p.bounds());
+        dual.solve_in_box(&q, p.bounds(), |ne| {
+            if !ne.solve_dual(&ws, lambda, 1e-14) {
+                ne.solve(|_, _| lambda, 1e-14);
+            }
+        });
+        let d = (&dual.step - &s).amax();
+        prop_assert!(d <= 1e-7 * (1.0 + s.amax()), "dual and primal steps differ by {d}");
+    }
+
     #[test]
     fn fast_factorisation_matches_nalgebra_cholesky(
         n in 1usize..14,

@@ -4,9 +4,10 @@
 //! `(JᵀJ) s = −Jᵀr` over the parameters that are not held at a bound (the active set, see
 //! [`kinetik_core::normal`]) by a pivoted Cholesky factorisation, which is rank-revealing: at a
 //! singular pose (a stretched arm, coincident axes) it still returns an exact least-squares step
-//! instead of NaN. The step is projected onto the box and shortened by Armijo backtracking along
-//! the projected path until f decreases sufficiently, so θ never leaves the limits and f never
-//! increases.
+//! instead of NaN. Parameters whose step would cross a bound are pinned onto it and the rest
+//! re-solved, so the step stays in the box; it is then shortened by Armijo backtracking until f
+//! decreases sufficiently (θ is projected as well, against rounding), so θ never leaves the limits
+//! and f never increases.
 //!
 //! The backends behind the `argmin` feature ([`argmin_backend`]) put argmin's solvers on the same
 //! problem for comparison.
@@ -123,10 +124,16 @@ fn solve_once(
     run_bounded_lsq(attempt, problem, q0, b, report, |b, f, report| {
         // The Gauss-Newton step on the free parameters (no damping): in the dual form when there
         // are fewer residuals than parameters and J has full row rank, else from JᵀJ.
-        if !(b.ne.dual_pays() && b.ne.solve_dual(&b.ws, 0.0, opts.rank_tolerance)) {
-            b.ne.assemble_hessian(&b.ws);
-            b.ne.solve(|_, _| 0.0, opts.rank_tolerance);
-        }
+        let (ws, mut hessian_ready) = (&b.ws, false);
+        b.ne.solve_in_box(&b.q, bounds, |ne| {
+            if !(ne.dual_pays() && ne.solve_dual(ws, 0.0, opts.rank_tolerance)) {
+                if !hessian_ready {
+                    ne.assemble_hessian(ws);
+                    hessian_ready = true;
+                }
+                ne.solve(|_, _| 0.0, opts.rank_tolerance);
+            }
+        });
         // Armijo backtracking along the projected path θ(α) = P(θ + α s).
         let mut alpha = 1.0;
         for _ in 0..=opts.max_backtracks {

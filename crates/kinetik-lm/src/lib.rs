@@ -1,8 +1,8 @@
 //! Levenberg-Marquardt with bounds for kinetik IK problems.
 //!
 //! Each iteration solves the damped normal equations `(JᵀJ + λD) s = −Jᵀr` over the parameters
-//! not held at a bound (the active set, see [`kinetik_core::normal`]), projects the step onto the
-//! box and accepts it only if f decreases. `D` is the identity, or `diag(JᵀJ)` with Marquardt
+//! not held at a bound (the active set, see [`kinetik_core::normal`]), keeps the step in the box
+//! by pinning the parameters that would cross a bound, and accepts it only if f decreases. `D` is the identity, or `diag(JᵀJ)` with Marquardt
 //! scaling. The damping λ follows one of the rules in [`Damping`]: the adaptive gain-ratio rule
 //! of Nielsen (1999), or the rules used in IK practice — Chan & Lawrence (λ = c·E, the default,
 //! because it measured best, see `docs/benchmarks.md`), Sugihara (λ = E + w̄) and Wampler (fixed
@@ -171,6 +171,7 @@ fn solve_once(
         if !dual {
             b.ne.assemble_hessian(&b.ws);
         }
+        let mut hessian_ready = !dual;
         // max diag(JᵀJ) = the largest squared column norm of J.
         let max_diag =
             if dual { max_column_norm2(&b.ws) } else { (0..b.ne.dim()).map(|i| b.ne.a[(i, i)]).fold(0.0f64, f64::max) };
@@ -194,12 +195,16 @@ fn solve_once(
             used_lambda = lam;
             let scaling = opts.marquardt_scaling;
             let floor = SCALE_FLOOR * max_diag;
-            if !(dual && b.ne.solve_dual(&b.ws, lam, 1e-14)) {
-                if dual {
-                    b.ne.assemble_hessian(&b.ws); // λ = 0 at a singular pose: the pivoted primal
+            let ws = &b.ws;
+            b.ne.solve_in_box(&b.q, bounds, |ne| {
+                if !(dual && ne.solve_dual(ws, lam, 1e-14)) {
+                    if dual && !hessian_ready {
+                        ne.assemble_hessian(ws); // λ = 0 at a singular pose: the pivoted primal
+                        hessian_ready = true;
+                    }
+                    ne.solve(|_, aii| if scaling { lam * aii.max(floor) } else { lam }, 1e-14);
                 }
-                b.ne.solve(|_, aii| if scaling { lam * aii.max(floor) } else { lam }, 1e-14);
-            }
+            });
             for i in 0..b.q.len() {
                 b.trial[i] = b.q[i] + b.ne.step[i];
             }
