@@ -147,6 +147,13 @@ impl Solver for LevenbergMarquardt {
 /// equal success; 3 and 30 were worse.
 const SAFEGUARD_BOOST: f64 = 5.0;
 
+/// The next iteration starts from the accepted safeguard factor divided by this (never below
+/// 1), instead of from 1: where the rule's λ is too small (near a constrained or singular
+/// solution), every iteration would otherwise repeat the same rejections. Measured as above,
+/// after the bounded steps: 2 took the mean from 22.4 to 20.9 evaluations per solve (median
+/// 15 → 14 on one seed); 5 and 25 gained less, ∞ (no memory) is the earlier rule.
+const BOOST_DECAY: f64 = 2.0;
+
 /// Floor of a Marquardt scale entry relative to the largest diagonal, so a parameter that does
 /// not move any residual (a zero column of J) is still damped.
 const SCALE_FLOOR: f64 = 1e-9;
@@ -164,6 +171,8 @@ fn solve_once(
     let bounds = problem.bounds();
     // Nielsen state: λ (set from JᵀJ at the first iteration) and ν.
     let (mut lambda, mut nu) = (f64::NAN, 2.0);
+    // Fixed rules: the safeguard factor an iteration starts from (see `BOOST_DECAY`).
+    let mut carried_boost = 1.0f64;
     // With D = I and fewer residuals than parameters, the damped step is solved in the dual
     // (m×m) form; JᵀJ is then never formed.
     let dual = !opts.marquardt_scaling && b.ne.dual_pays();
@@ -183,7 +192,7 @@ fn solve_once(
         }
         // Fixed rules: λ from the rule, times a safeguard factor raised on every rejection.
         let energy = 0.5 * f;
-        let (mut boost, mut extra) = (1.0, 0.0);
+        let (mut boost, mut extra) = (carried_boost, 0.0);
         let mut used_lambda = 0.0;
         for _ in 0..opts.max_rejections {
             let lam = match opts.damping {
@@ -233,6 +242,7 @@ fn solve_once(
                 }
                 _ => {
                     if decreased {
+                        carried_boost = (boost / BOOST_DECAY).max(1.0);
                         return (Some(ft), used_lambda);
                     }
                     // Safeguard: more damping, and some even where the rule gives λ = 0.
