@@ -233,13 +233,15 @@ impl NormalEquations {
     /// Marks the active set at `q` and returns the max-norm of the projected gradient of f
     /// (`∇f = 2g` with active components zeroed): 0 at a constrained stationary point.
     pub fn update_active_set(&mut self, q: &[f64], bounds: &Bounds) -> f64 {
+        let n = q.len();
+        let (lower, upper) = (&bounds.lower()[..n], &bounds.upper()[..n]);
+        let (g, active) = (&self.g.as_slice()[..n], &mut self.active[..n]);
         let mut pg = 0.0f64;
-        for (i, &qi) in q.iter().enumerate() {
-            let (l, u, gi) = (bounds.lower()[i], bounds.upper()[i], self.g[i]);
-            let at_lower = qi <= l && gi > 0.0;
-            let at_upper = qi >= u && gi < 0.0;
-            self.active[i] = at_lower || at_upper || l == u;
-            if !self.active[i] {
+        for i in 0..n {
+            let (qi, gi, l, u) = (q[i], g[i], lower[i], upper[i]);
+            let fixed = (qi <= l && gi > 0.0) || (qi >= u && gi < 0.0) || l == u;
+            active[i] = fixed;
+            if !fixed {
                 pg = pg.max(2.0 * gi.abs());
             }
         }
