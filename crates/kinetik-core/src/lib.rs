@@ -52,7 +52,7 @@ pub use problem::{Block, Bounds, GoalId, Problem, RowStructure, TermId, Workspac
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
 pub use solver::{
     GoalTolerance, IterationRecord, RestartOptions, Restarting, SolveReport, Solver, SolverOptions, Stagnation,
-    StopRule, Termination, initial_point, solve_with_restarts,
+    StagnationRule, StopRule, Termination, initial_point, solve_with_restarts,
 };
 pub use terms::{
     Constraint, ConstraintPenalty, EvalContext, GaussianPrior, Goal, GoalError, GoalKind, JointLimitPenalty,

@@ -31,7 +31,9 @@ pub struct NormalEquations {
     pinned_step: Vec<f64>,
     h: DMatrix<f64>,
     perm: Vec<usize>,
+    /// `J Jᵀ` over all columns (lower triangle, by [`assemble_dual`](Self::assemble_dual)), the
     /// m×m system of the dual form (see [`solve_dual`](Self::solve_dual)), and its right side.
+    k_all: DMatrix<f64>,
     k: DMatrix<f64>,
     y: DVector<f64>,
 }
@@ -53,6 +55,7 @@ impl NormalEquations {
             pinned_step: vec![0.0; n],
             h: DMatrix::zeros(n, n),
             perm: vec![0; n],
+            k_all: DMatrix::zeros(m, m),
             k: DMatrix::zeros(m, m),
             y: DVector::zeros(m),
         }
@@ -158,19 +161,54 @@ impl NormalEquations {
         }
     }
 
+    /// Forms `J Jᵀ` (m×m) over all columns, for [`solve_dual`](Self::solve_dual): once per
+    /// iteration, as [`assemble_hessian`](Self::assemble_hessian) is for the primal form.
+    pub fn assemble_dual(&mut self, ws: &Workspace) {
+        let j = ws.jacobian();
+        let (m, n) = (j.nrows(), j.ncols());
+        let (js, k) = (j.as_slice(), self.k_all.as_mut_slice());
+        k.fill(0.0);
+        for c in 0..n {
+            add_outer_lower(k, &js[c * m..(c + 1) * m], 1.0);
+        }
+    }
+
     /// The same step as [`solve`](Self::solve) with `damping = λ` (D = I), computed in the dual
-    /// form `s_F = J_Fᵀ y`, `(J_F J_Fᵀ + λI) y = −r`, where `J_F` is J with the active columns
-    /// removed: an m×m system instead of n×n, cheaper whenever m < n (a 29-DOF humanoid with four
-    /// position goals: 12 × 12 instead of 29 × 29). The two are equal by the push-through identity
-    /// `(JᵀJ + λI)⁻¹Jᵀ = Jᵀ(JJᵀ + λI)⁻¹` (derivation in docs/design.md). Returns `false` when
-    /// the m×m system is not numerically positive definite (λ = 0 at a singular pose); the caller
-    /// then uses the primal [`solve`](Self::solve), whose pivoted fallback handles it.
+    /// form `s_F = J_Fᵀ y`, `(J_F J_Fᵀ + λI) y = −r − J_P s_P`, where `J_F` is J without the
+    /// active and pinned columns and `J_P s_P` the pinned moves: an m×m system instead of n×n,
+    /// cheaper whenever m < n (a 29-DOF humanoid with four position goals: 12 × 12 instead of
+    /// 29 × 29). The two are equal by the push-through identity `(JᵀJ + λI)⁻¹Jᵀ = Jᵀ(JJᵀ + λI)⁻¹`
+    /// (derivation in docs/design.md). `J_F J_Fᵀ` is [`assemble_dual`](Self::assemble_dual)'s
+    /// `J Jᵀ` less the fixed columns' outer products (or summed afresh when most columns are
+    /// fixed), so a new λ or a new pin costs an m×m factorisation, not a new product. Returns
+    /// `false` when the m×m system is not numerically positive definite (λ = 0 at a singular
+    /// pose); the caller then uses the primal [`solve`](Self::solve), whose pivoted fallback
+    /// handles it.
     pub fn solve_dual(&mut self, ws: &Workspace, lambda: f64, rel_tol: f64) -> bool {
         let (j, r) = (ws.jacobian(), ws.residual());
         let (m, n) = (j.nrows(), j.ncols());
         debug_assert_eq!(self.y.len(), m);
         let js = j.as_slice();
-        self.k.as_mut_slice().fill(0.0);
+        let fixed = |c: usize| self.active[c] || self.pinned[c];
+        let n_fixed = (0..n).filter(|&c| fixed(c)).count();
+        let k = self.k.as_mut_slice();
+        if 2 * n_fixed <= n {
+            k.copy_from_slice(self.k_all.as_slice());
+            for c in (0..n).filter(|&c| fixed(c)) {
+                add_outer_lower(k, &js[c * m..(c + 1) * m], -1.0);
+            }
+        } else {
+            k.fill(0.0);
+            for c in (0..n).filter(|&c| !fixed(c)) {
+                add_outer_lower(k, &js[c * m..(c + 1) * m], 1.0);
+            }
+        }
+        for b in 0..m {
+            k[b + b * m] += lambda;
+            for a in b + 1..m {
+                k[b + a * m] = k[a + b * m];
+            }
+        }
         // Pinned columns move by their fixed step: the free ones then see r + J_P s_P.
         for (b, y) in self.y.iter_mut().enumerate() {
             *y = -r[b];
@@ -178,26 +216,6 @@ impl NormalEquations {
         for c in (0..n).filter(|&c| self.pinned[c]) {
             for (y, &jc) in self.y.iter_mut().zip(&js[c * m..(c + 1) * m]) {
                 *y -= jc * self.pinned_step[c];
-            }
-        }
-        for c in 0..n {
-            if self.active[c] || self.pinned[c] {
-                continue;
-            }
-            let col = &js[c * m..(c + 1) * m];
-            for (b, &cb) in col.iter().enumerate() {
-                if cb == 0.0 {
-                    continue;
-                }
-                for (a, &ca) in col.iter().enumerate().skip(b) {
-                    self.k[(a, b)] += ca * cb;
-                }
-            }
-        }
-        for b in 0..m {
-            self.k[(b, b)] += lambda;
-            for a in b + 1..m {
-                self.k[(b, a)] = self.k[(a, b)];
             }
         }
         if !cholesky_solve(&mut self.k, &mut self.y, rel_tol) {
@@ -342,6 +360,21 @@ impl NormalEquations {
     /// `gᵀs` (half the directional derivative of f along s).
     pub fn g_dot(&self, s: &[f64]) -> f64 {
         self.g.iter().zip(s).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// `k += sign · col colᵀ` on the lower triangle of the column-major m×m `k` (m = `col.len()`).
+#[inline]
+fn add_outer_lower(k: &mut [f64], col: &[f64], sign: f64) {
+    let m = col.len();
+    for (b, &cb) in col.iter().enumerate() {
+        if cb == 0.0 {
+            continue;
+        }
+        let w = sign * cb;
+        for (kab, &ca) in k[b * m + b..(b + 1) * m].iter_mut().zip(&col[b..]) {
+            *kab += ca * w;
+        }
     }
 }
 
@@ -589,6 +622,8 @@ pub struct LsqAttempt<'a> {
     pub options: &'a crate::SolverOptions,
     /// Restart options (for the stagnation test).
     pub restarts: &'a crate::RestartOptions,
+    /// The solver's own stagnation rule, used where `restarts.stagnation` is `None`.
+    pub stagnation: crate::StagnationRule,
     /// When the whole solve started.
     pub started: std::time::Instant,
     /// Whether restarts remain.
@@ -635,7 +670,7 @@ pub fn run_bounded_lsq(
     report.residual_evaluations += 1;
     report.jacobian_evaluations += usize::from(!goals_met_at_start);
     report.initial_cost = f;
-    let mut stagnation = Stagnation::new(attempt.restarts, attempt.may_abandon);
+    let mut stagnation = Stagnation::new(attempt.restarts, attempt.stagnation, attempt.may_abandon);
     stagnation.push(f);
     let mut iteration = 0;
     report.termination = if !f.is_finite() {
@@ -726,6 +761,7 @@ mod tests {
                     }
                     ne.solve(|_, _| lambda, 1e-14);
                     let primal = ne.step.clone();
+                    ne.assemble_dual(&ws);
                     assert!(ne.solve_dual(&ws, lambda, 1e-14));
                     let d = (&primal - &ne.step).amax();
                     assert!(d < 1e-9 * primal.amax().max(1.0), "m {m} λ {lambda}: {d}");

@@ -423,16 +423,35 @@ pub struct RestartOptions {
     pub position_tolerance: f64,
     /// ... and this many radians. Default 1e-3.
     pub rotation_tolerance: f64,
-    /// While restarts remain, an attempt is abandoned when its cost is above
-    /// `position_tolerance²` and fell by less than [`stagnation_ratio`](Self::stagnation_ratio)
-    /// over this many iterations: it is heading for a local minimum, and a fresh start is cheaper
-    /// than converging to it. 0 turns this off. Default 2: measured best of 1–6 together with
-    /// the ratio below (docs/benchmarks.md: native LM from the zero pose of the Panda, 5000
-    /// targets, two seeds, mean evaluations per solve 32.8 with the earlier 4 and 0.9, 27.6 with
-    /// 2 and 0.7, at the same success).
-    pub stagnation_window: usize,
-    /// See [`stagnation_window`](Self::stagnation_window). Default 0.7 (less than 30 % decrease).
-    pub stagnation_ratio: f64,
+    /// While restarts remain, an attempt is abandoned when it stagnates above the tolerance
+    /// (see [`StagnationRule`]): it is heading for a local minimum, and a fresh start is cheaper
+    /// than converging to it. `None` (the default) takes the solver's own measured rule,
+    /// [`StagnationRule::LM`] or [`StagnationRule::GAUSS_NEWTON`].
+    pub stagnation: Option<StagnationRule>,
+}
+
+/// When an attempt counts as stagnating: its cost is above `position_tolerance²` and fell by less
+/// than a factor `ratio` over the last `window` iterations. `window = 0` never fires.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StagnationRule {
+    /// Iterations looked back over (at most [`Stagnation::MAX_WINDOW`]).
+    pub window: usize,
+    /// The cost must have fallen below `ratio` times its value `window` iterations ago, in (0, 1].
+    pub ratio: f64,
+}
+
+impl StagnationRule {
+    /// LM's default: 2 iterations, 0.7 (less than 30 % decrease). Measured best of windows 1–6
+    /// and ratios 0.5–0.97 (docs/benchmarks.md: native LM from the Panda's zero pose, 50
+    /// restarts, 5000 targets, two seeds: mean evaluations per solve 32.8 with 4 and 0.9, 27.6
+    /// with 2 and 0.7, at the same success).
+    pub const LM: StagnationRule = StagnationRule { window: 2, ratio: 0.7 };
+    /// Gauss-Newton's default: 4 iterations, 0.9 (less than 10 % decrease). LM's rule measured
+    /// 4992/5000 successes for GN on the Panda (4987/5000 on the UR5) against 5000/5000 with
+    /// this one, which abandons undamped steps' slower progress less eagerly.
+    pub const GAUSS_NEWTON: StagnationRule = StagnationRule { window: 4, ratio: 0.9 };
+    /// Never abandon.
+    pub const OFF: StagnationRule = StagnationRule { window: 0, ratio: 1.0 };
 }
 
 impl Default for RestartOptions {
@@ -442,14 +461,13 @@ impl Default for RestartOptions {
             seed: 0,
             position_tolerance: 1e-4,
             rotation_tolerance: 1e-3,
-            stagnation_window: 2,
-            stagnation_ratio: 0.7,
+            stagnation: None,
         }
     }
 }
 
-/// Detects an attempt that stagnates above the goal tolerance (see
-/// [`RestartOptions::stagnation_window`]). Fixed-size, no allocation.
+/// Detects an attempt that stagnates above the goal tolerance (see [`StagnationRule`]).
+/// Fixed-size, no allocation.
 #[derive(Debug, Clone)]
 pub struct Stagnation {
     costs: [f64; Stagnation::MAX_WINDOW + 1],
@@ -463,14 +481,16 @@ impl Stagnation {
     /// Largest supported window.
     pub const MAX_WINDOW: usize = 31;
 
-    /// A detector for `opts`; `active = false` (no restart left) gives one that never fires.
-    pub fn new(opts: &RestartOptions, active: bool) -> Self {
-        let window = if active { opts.stagnation_window.min(Self::MAX_WINDOW) } else { 0 };
+    /// A detector for `opts`, with `default` where `opts.stagnation` is `None`; `active = false`
+    /// (no restart left) gives one that never fires.
+    pub fn new(opts: &RestartOptions, default: StagnationRule, active: bool) -> Self {
+        let rule = opts.stagnation.unwrap_or(default);
+        let window = if active { rule.window.min(Self::MAX_WINDOW) } else { 0 };
         Stagnation {
             costs: [0.0; Self::MAX_WINDOW + 1],
             seen: 0,
             window,
-            ratio: opts.stagnation_ratio,
+            ratio: rule.ratio,
             floor: opts.position_tolerance * opts.position_tolerance,
         }
     }
@@ -501,14 +521,16 @@ impl RestartOptions {
                 return Err(Error::InvalidOption { name, reason: format!("must be finite and ≥ 0, got {v}") });
             }
         }
-        if !(self.stagnation_ratio > 0.0 && self.stagnation_ratio <= 1.0) {
-            return Err(Error::InvalidOption { name: "stagnation_ratio", reason: "must be in (0, 1]".into() });
-        }
-        if self.stagnation_window > Stagnation::MAX_WINDOW {
-            return Err(Error::InvalidOption {
-                name: "stagnation_window",
-                reason: format!("must be ≤ {}", Stagnation::MAX_WINDOW),
-            });
+        if let Some(rule) = self.stagnation {
+            if !(rule.ratio > 0.0 && rule.ratio <= 1.0) {
+                return Err(Error::InvalidOption { name: "stagnation.ratio", reason: "must be in (0, 1]".into() });
+            }
+            if rule.window > Stagnation::MAX_WINDOW {
+                return Err(Error::InvalidOption {
+                    name: "stagnation.window",
+                    reason: format!("must be ≤ {}", Stagnation::MAX_WINDOW),
+                });
+            }
         }
         Ok(())
     }

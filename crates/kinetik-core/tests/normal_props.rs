@@ -128,6 +128,7 @@ proptest! {
         // The dual form with the same pins (when it is well posed) gives the same step.
         let mut dual = NormalEquations::with_residuals(n, m);
         dual.assemble(&ws);
+        dual.assemble_dual(&ws);
         dual.update_active_set(&q, p.bounds());
         dual.solve_in_box(&q, p.bounds(), |ne| {
             if !ne.solve_dual(&ws, lambda, 1e-14) {

@@ -635,14 +635,13 @@ proptest! {
             seed,
             position_tolerance: rtols[0],
             rotation_tolerance: rtols[1],
-            stagnation_window: window,
-            stagnation_ratio: rtols[2],
+            stagnation: Some(kinetik_core::StagnationRule { window, ratio: rtols[2] }),
         };
         let valid = nonneg(rtols[0]) && nonneg(rtols[1]) && rtols[2] > 0.0 && rtols[2] <= 1.0 && window <= kinetik_core::Stagnation::MAX_WINDOW;
         let r = no_panic("RestartOptions::validate", || ro.validate());
         assert_eq!(r.is_ok(), valid, "{:?}: {:?}", ro, r);
         // The stagnation detector built from any options (valid or not) never panics.
-        let mut s = kinetik_core::Stagnation::new(&ro, true);
+        let mut s = kinetik_core::Stagnation::new(&ro, kinetik_core::StagnationRule::LM, true);
         for c in tols { let _ = no_panic("Stagnation::push", || s.push(c)); }
     }
 }

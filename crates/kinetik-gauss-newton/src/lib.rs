@@ -4,10 +4,9 @@
 //! `(JᵀJ) s = −Jᵀr` over the parameters that are not held at a bound (the active set, see
 //! [`kinetik_core::normal`]) by a pivoted Cholesky factorisation, which is rank-revealing: at a
 //! singular pose (a stretched arm, coincident axes) it still returns an exact least-squares step
-//! instead of NaN. Parameters whose step would cross a bound are pinned onto it and the rest
-//! re-solved, so the step stays in the box; it is then shortened by Armijo backtracking until f
-//! decreases sufficiently (θ is projected as well, against rounding), so θ never leaves the limits
-//! and f never increases.
+//! instead of NaN. The step is projected onto the box and shortened by Armijo backtracking along
+//! the projected path until f decreases sufficiently, so θ never leaves the limits and f never
+//! increases.
 //!
 //! The backends behind the `argmin` feature ([`argmin_backend`]) put argmin's solvers on the same
 //! problem for comparison.
@@ -118,22 +117,28 @@ fn solve_once(
     started: Instant,
     may_abandon: bool,
 ) -> Result<()> {
-    let attempt =
-        LsqAttempt { name: "gauss-newton", options: &opts.solver, restarts: &opts.restarts, started, may_abandon };
+    let attempt = LsqAttempt {
+        name: "gauss-newton",
+        options: &opts.solver,
+        restarts: &opts.restarts,
+        stagnation: kinetik_core::StagnationRule::GAUSS_NEWTON,
+        started,
+        may_abandon,
+    };
     let bounds = problem.bounds();
     run_bounded_lsq(attempt, problem, q0, b, report, |b, f, report| {
         // The Gauss-Newton step on the free parameters (no damping): in the dual form when there
-        // are fewer residuals than parameters and J has full row rank, else from JᵀJ.
-        let (ws, mut hessian_ready) = (&b.ws, false);
-        b.ne.solve_in_box(&b.q, bounds, |ne| {
-            if !(ne.dual_pays() && ne.solve_dual(ws, 0.0, opts.rank_tolerance)) {
-                if !hessian_ready {
-                    ne.assemble_hessian(ws);
-                    hessian_ready = true;
-                }
-                ne.solve(|_, _| 0.0, opts.rank_tolerance);
-            }
-        });
+        // are fewer residuals than parameters and J has full row rank, else from JᵀJ. It is
+        // projected onto the box, not pinned as LM's is: pinning measured more evaluations for
+        // the undamped step (Panda 171 vs 133, humanoid 53.6 vs 41.6 per solve; docs/design.md).
+        let dual = b.ne.dual_pays();
+        if dual {
+            b.ne.assemble_dual(&b.ws);
+        }
+        if !(dual && b.ne.solve_dual(&b.ws, 0.0, opts.rank_tolerance)) {
+            b.ne.assemble_hessian(&b.ws);
+            b.ne.solve(|_, _| 0.0, opts.rank_tolerance);
+        }
         // Armijo backtracking along the projected path θ(α) = P(θ + α s).
         let mut alpha = 1.0;
         for _ in 0..=opts.max_backtracks {

@@ -167,7 +167,14 @@ fn solve_once(
     started: Instant,
     may_abandon: bool,
 ) -> Result<()> {
-    let attempt = LsqAttempt { name: "lm", options: &opts.solver, restarts: &opts.restarts, started, may_abandon };
+    let attempt = LsqAttempt {
+        name: "lm",
+        options: &opts.solver,
+        restarts: &opts.restarts,
+        stagnation: kinetik_core::StagnationRule::LM,
+        started,
+        may_abandon,
+    };
     let bounds = problem.bounds();
     // Nielsen state: λ (set from JᵀJ at the first iteration) and ν.
     let (mut lambda, mut nu) = (f64::NAN, 2.0);
@@ -177,7 +184,9 @@ fn solve_once(
     // (m×m) form; JᵀJ is then never formed.
     let dual = !opts.marquardt_scaling && b.ne.dual_pays();
     run_bounded_lsq(attempt, problem, q0, b, report, |b, f, report| {
-        if !dual {
+        if dual {
+            b.ne.assemble_dual(&b.ws);
+        } else {
             b.ne.assemble_hessian(&b.ws);
         }
         let mut hessian_ready = !dual;
