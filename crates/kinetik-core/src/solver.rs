@@ -425,8 +425,9 @@ pub struct RestartOptions {
     pub rotation_tolerance: f64,
     /// While restarts remain, an attempt is abandoned when it stagnates above the tolerance
     /// (see [`StagnationRule`]): it is heading for a local minimum, and a fresh start is cheaper
-    /// than converging to it. `None` (the default) takes the solver's own measured rule,
-    /// [`StagnationRule::LM`] or [`StagnationRule::GAUSS_NEWTON`].
+    /// than converging to it. `None` (the default) takes the solver's own measured rule:
+    /// [`StagnationRule::LM`] for LM with the Chan or Nielsen damping,
+    /// [`StagnationRule::GAUSS_NEWTON`] for Gauss-Newton and for LM's slower fixed-λ rules.
     pub stagnation: Option<StagnationRule>,
 }
 

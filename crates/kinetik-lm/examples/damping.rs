@@ -5,23 +5,26 @@
 //! `cargo run --release -p kinetik-lm --example damping`
 use kinetik_core::kinematics::link_pose;
 use kinetik_core::sampling::{SplitMix64, sample_within};
-use kinetik_core::{Goal, Problem, RestartOptions, SolveReport, Solver, rigs};
+use kinetik_core::{Goal, Problem, RestartOptions, SolveReport, Solver, StagnationRule, rigs};
 use kinetik_lm::{Damping, LevenbergMarquardt, LmOptions};
 use std::time::Instant;
 
 fn main() {
     let rules = [
-        ("nielsen 1e-3", Damping::Nielsen { tau: 1e-3 }, false),
-        ("nielsen 1e-1", Damping::Nielsen { tau: 1e-1 }, false),
-        ("nielsen 1e-1 +M", Damping::Nielsen { tau: 1e-1 }, true),
-        ("nielsen 1", Damping::Nielsen { tau: 1.0 }, false),
-        ("chan 0.03", Damping::Chan { scale: 0.03 }, false),
-        ("chan 0.1", Damping::Chan { scale: 0.1 }, false),
-        ("chan 0.1 +M", Damping::Chan { scale: 0.1 }, true),
-        ("chan 0.3", Damping::Chan { scale: 0.3 }, false),
-        ("chan 1", Damping::Chan { scale: 1.0 }, false),
-        ("sugihara 1e-3", Damping::Sugihara { bias: 1e-3 }, false),
-        ("wampler 1e-3", Damping::Wampler { lambda: 1e-3 }, false),
+        ("nielsen 1e-3", Damping::Nielsen { tau: 1e-3 }, false, None),
+        ("nielsen 1e-1", Damping::Nielsen { tau: 1e-1 }, false, None),
+        ("nielsen 1e-1 +M", Damping::Nielsen { tau: 1e-1 }, true, None),
+        ("nielsen 1", Damping::Nielsen { tau: 1.0 }, false, None),
+        ("chan 0.03", Damping::Chan { scale: 0.03 }, false, None),
+        ("chan 0.1", Damping::Chan { scale: 0.1 }, false, None),
+        ("chan 0.1 +M", Damping::Chan { scale: 0.1 }, true, None),
+        ("chan 0.3", Damping::Chan { scale: 0.3 }, false, None),
+        ("chan 1", Damping::Chan { scale: 1.0 }, false, None),
+        ("sugihara 1e-3", Damping::Sugihara { bias: 1e-3 }, false, None),
+        ("wampler 1e-3", Damping::Wampler { lambda: 1e-3 }, false, None),
+        // The slow fixed-λ rules with LM's own stagnation rule instead of their default.
+        ("sugihara, LM stag.", Damping::Sugihara { bias: 1e-3 }, false, Some(StagnationRule::LM)),
+        ("wampler, LM stag.", Damping::Wampler { lambda: 1e-3 }, false, Some(StagnationRule::LM)),
     ];
 
     for (rname, rig) in [("panda", rigs::panda()), ("ur5", rigs::ur5())] {
@@ -36,11 +39,11 @@ fn main() {
             targets.push(link_pose(&rig, tip, &q).unwrap());
         }
         for restarts in [0usize, 100] {
-            for (name, d, sc) in rules {
+            for (name, d, sc, stagnation) in rules {
                 let mut s = LevenbergMarquardt::new(LmOptions {
                     damping: d,
                     marquardt_scaling: sc,
-                    restarts: RestartOptions { max_restarts: restarts, seed: 1, ..Default::default() },
+                    restarts: RestartOptions { max_restarts: restarts, seed: 1, stagnation, ..Default::default() },
                     ..Default::default()
                 });
                 let mut rep = SolveReport::default();
@@ -61,7 +64,7 @@ fn main() {
                 times.sort_by(|a, b| a.partial_cmp(b).unwrap());
                 let mean = times.iter().sum::<f64>() / times.len() as f64;
                 println!(
-                    "{rname:6} restarts {restarts:3} {name:16} success {:6.2}%  median {:7.1} us  p95 {:7.1}  mean {:7.1}  iters {:.1}",
+                    "{rname:6} restarts {restarts:3} {name:18} success {:6.2}%  median {:7.1} us  p95 {:7.1}  mean {:7.1}  iters {:.1}",
                     100.0 * ok as f64 / targets.len() as f64,
                     times[times.len() / 2],
                     times[times.len() * 95 / 100],

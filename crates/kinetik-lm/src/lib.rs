@@ -171,7 +171,12 @@ fn solve_once(
         name: "lm",
         options: &opts.solver,
         restarts: &opts.restarts,
-        stagnation: kinetik_core::StagnationRule::LM,
+        // The slow fixed-λ rules keep Gauss-Newton's more patient rule: with LM's they lost
+        // successes (Panda, damping example: Sugihara 99.95 → 99.40 %, Wampler 99.90 → 99.60 %).
+        stagnation: match opts.damping {
+            Damping::Sugihara { .. } | Damping::Wampler { .. } => kinetik_core::StagnationRule::GAUSS_NEWTON,
+            Damping::Chan { .. } | Damping::Nielsen { .. } => kinetik_core::StagnationRule::LM,
+        },
         started,
         may_abandon,
     };
