@@ -257,8 +257,8 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// `a · b` over the shorter length, with four independent partial sums: a single running sum
-/// is one long chain of dependent additions (4 cycles each), which made forming JᵀJ latency
-/// bound; four chains run in parallel and vectorise.
+/// is one chain of dependent additions, four can overlap. For the long column products (JᵀJ
+/// and Jᵀr above 8 parameters, the dual form's step).
 #[inline]
 pub(crate) fn dot4(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());

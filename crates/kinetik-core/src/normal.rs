@@ -295,6 +295,13 @@ impl NormalEquations {
     /// (median 16 → 15) at the same success (docs/design.md, "Bounded steps").
     pub fn solve_in_box(&mut self, q: &[f64], bounds: &Bounds, mut solve_once: impl FnMut(&mut Self)) {
         self.pinned.fill(false);
+        self.pin_and_resolve(q, bounds, &mut solve_once);
+        // The pins belong to this step only: `solve` and `solve_dual` called on their own never
+        // see them.
+        self.pinned.fill(false);
+    }
+
+    fn pin_and_resolve(&mut self, q: &[f64], bounds: &Bounds, solve_once: &mut impl FnMut(&mut Self)) {
         solve_once(self);
         for _ in 0..self.dim() {
             let mut crossed = false;

@@ -2,8 +2,8 @@
 //!
 //! Each iteration solves the damped normal equations `(JᵀJ + λD) s = −Jᵀr` over the parameters
 //! not held at a bound (the active set, see [`kinetik_core::normal`]), keeps the step in the box
-//! by pinning the parameters that would cross a bound, and accepts it only if f decreases. `D` is the identity, or `diag(JᵀJ)` with Marquardt
-//! scaling. The damping λ follows one of the rules in [`Damping`]: the adaptive gain-ratio rule
+//! by pinning the parameters that would cross a bound, and accepts it only if f decreases. `D`
+//! is the identity, or `diag(JᵀJ)` with Marquardt scaling. The damping λ follows one of the rules in [`Damping`]: the adaptive gain-ratio rule
 //! of Nielsen (1999), or the rules used in IK practice — Chan & Lawrence (λ = c·E, the default,
 //! because it measured best, see `docs/benchmarks.md`), Sugihara (λ = E + w̄) and Wampler (fixed
 //! λ) — each safeguarded so that a step that would increase f is retried with more damping.
@@ -142,16 +142,17 @@ impl Solver for LevenbergMarquardt {
 }
 
 /// Factor on the fixed rules' λ after each rejected trial. Measured (docs/benchmarks.md,
-/// 2026-12-13, Panda and UR5 pose targets from the zero pose, 5000 targets, two seeds): 5 took
-/// the median solve from 18 to 16 evaluations and the mean from 32.8 to 27.6 against 10, at
-/// equal success; 3 and 30 were worse.
+/// 2026-12-13, Panda pose targets from the zero pose, 50 restarts, 1000 targets, stagnation rule
+/// 2 / 0.7): mean evaluations per solve 26.4 with 5, against 27.7 with 10 and 27.8 with 3
+/// (medians 16, 17, 16), at equal success; 30 was worse (29.7, with ratio 0.8).
 const SAFEGUARD_BOOST: f64 = 5.0;
 
 /// The next iteration starts from the accepted safeguard factor divided by this (never below
 /// 1), instead of from 1: where the rule's λ is too small (near a constrained or singular
-/// solution), every iteration would otherwise repeat the same rejections. Measured as above,
-/// after the bounded steps: 2 took the mean from 22.4 to 20.9 evaluations per solve (median
-/// 15 → 14 on one seed); 5 and 25 gained less, ∞ (no memory) is the earlier rule.
+/// solution), every iteration would otherwise repeat the same rejections. Measured on 5000
+/// Panda targets (seeds 7 and 99), after the bounded steps: 2 took the mean from 22.4 to 21.0
+/// and 20.8 evaluations per solve (median 15 → 14 on seed 7); 5 and 25 gained less; ∞ (no
+/// memory) is the earlier rule.
 const BOOST_DECAY: f64 = 2.0;
 
 /// Floor of a Marquardt scale entry relative to the largest diagonal, so a parameter that does
