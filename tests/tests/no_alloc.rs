@@ -1,5 +1,6 @@
 //! A counting global allocator shows that a warm native solve — same solver, same report, new
-//! target — allocates nothing, with and without restarts.
+//! target — allocates nothing, with and without restarts, in the primal and dual (m×m) forms,
+//! and so does a tracker frame.
 
 use kinetik_core::nalgebra::Isometry3;
 use kinetik_core::{Goal, Problem, Regularization, RestartOptions, SolveReport, Solver, SolverOptions, rigs};
@@ -67,4 +68,78 @@ fn warm_native_solves_allocate_nothing() {
             assert_eq!(n, 0, "{name} (restarts {restarts}) allocated {n} times in 40 warm solves");
         }
     }
+}
+
+/// The dual (m×m) form with pinned steps: the humanoid with four position goals (12 rows, 29
+/// parameters), with restarts.
+#[test]
+fn warm_dual_form_solves_allocate_nothing() {
+    let rig = rigs::humanoid();
+    let links: Vec<_> = rigs::HUMANOID_EFFECTORS[..4].iter().map(|n| rig.link_id(n).unwrap()).collect();
+    let mut p = Problem::new(rig.clone());
+    let ids: Vec<_> = links
+        .iter()
+        .map(|l| p.add_goal(Goal::position(*l, kinetik_core::nalgebra::Point3::origin())).unwrap())
+        .collect();
+    let mut k = kinetik_core::Kinematics::new(&rig);
+    let mut rng = kinetik_core::sampling::SplitMix64::new(9);
+    let mut q = vec![0.0; rig.dof()];
+    let targets: Vec<Vec<Isometry3<f64>>> = (0..20)
+        .map(|_| {
+            kinetik_core::sampling::sample_within(p.bounds(), &mut rng, &mut q);
+            k.update(&rig, &q).unwrap();
+            links.iter().map(|l| *k.frame(*l)).collect()
+        })
+        .collect();
+    let q0 = rig.mid_pose();
+    for (name, mut s) in native(10) {
+        let mut report = SolveReport::default();
+        let run = |s: &mut Box<dyn Solver>, report: &mut SolveReport, p: &mut Problem| {
+            for t in &targets {
+                for (id, x) in ids.iter().zip(t) {
+                    p.set_goal_target(*id, *x).unwrap();
+                }
+                s.solve_into(p, &q0, report).unwrap();
+            }
+        };
+        run(&mut s, &mut report, &mut p);
+        let n = allocations_in(|| run(&mut s, &mut report, &mut p));
+        assert_eq!(n, 0, "{name} allocated {n} times in 20 warm humanoid solves");
+    }
+}
+
+/// Tracking, where each frame starts from the frames the last one kept.
+#[test]
+fn tracker_frames_allocate_nothing() {
+    let rig = rigs::panda();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mid = rig.mid_pose();
+    let path: Vec<Isometry3<f64>> = (0..60)
+        .map(|f| {
+            let q: Vec<f64> =
+                mid.iter().enumerate().map(|(i, m)| m + 0.2 * (0.05 * f as f64 + i as f64).sin()).collect();
+            kinetik_core::kinematics::link_pose(&rig, tip, &q).unwrap()
+        })
+        .collect();
+    let mut p = Problem::new(rig.clone());
+    let g = p.add_goal(Goal::pose(tip, path[0])).unwrap();
+    let lm = kinetik::lm::LevenbergMarquardt::new(kinetik::lm::LmOptions {
+        solver: SolverOptions {
+            goal_tolerance: Some(kinetik_core::GoalTolerance { position: 1e-5, rotation: 1e-4 }),
+            ..Default::default()
+        },
+        ..Default::default()
+    });
+    let mut tracker = kinetik_core::Tracker::new(p, lm, &mid, 1e-6).unwrap();
+    for t in &path[..30] {
+        tracker.set_target(g, *t).unwrap();
+        tracker.step().unwrap();
+    }
+    let n = allocations_in(|| {
+        for t in &path[30..] {
+            tracker.set_target(g, *t).unwrap();
+            tracker.step().unwrap();
+        }
+    });
+    assert_eq!(n, 0, "tracker allocated {n} times in 30 frames");
 }
