@@ -444,8 +444,8 @@ pub struct StagnationRule {
 impl StagnationRule {
     /// LM's default: 2 iterations, 0.7 (less than 30 % decrease). Measured best of windows 1–6
     /// and ratios 0.5–0.97 (docs/benchmarks.md: native LM from the Panda's zero pose, 50
-    /// restarts, 5000 targets, two seeds: mean evaluations per solve 32.8 with 4 and 0.9, 27.6
-    /// with 2 and 0.7, at the same success).
+    /// restarts, 5000 targets, seeds 7 and 99: mean evaluations per solve 22.4 with 2 and 0.7
+    /// against 26.3 and 25.9 with 4 and 0.9, all 5000/5000 successes).
     pub const LM: StagnationRule = StagnationRule { window: 2, ratio: 0.7 };
     /// Gauss-Newton's default: 4 iterations, 0.9 (less than 10 % decrease). LM's rule measured
     /// 4992/5000 successes for GN on the Panda (4987/5000 on the UR5) against 5000/5000 with
