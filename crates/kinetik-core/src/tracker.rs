@@ -4,7 +4,10 @@
 //! moves the goal targets; [`Tracker::step`] moves the regularisation reference to θ_old, solves
 //! warm-started from θ_old, and keeps the result. Warm starts plus `ε‖θ − θ_old‖²` keep the joint
 //! path continuous: a smoothly moving target does not make the solution jump to another branch.
-//! The solver's scratch and the report are reused, so a frame allocates nothing.
+//! The solver's scratch and the report are reused, so a frame allocates nothing; GN and LM also
+//! keep the link frames the last frame ended with, so a frame's start costs no FK, and a frame
+//! that meets its goal tolerance after one step computes one Jacobian (Panda: 0.9 µs a frame,
+//! `docs/benchmarks.md`).
 
 use nalgebra::Isometry3;
 
