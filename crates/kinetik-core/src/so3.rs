@@ -40,13 +40,24 @@ pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// small θ where the two terms of the coefficient cancel.
 #[inline]
 pub fn left_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
+    left_jacobian_inverse_with(phi, |t| (0.5 * t).cos() / (0.5 * t).sin())
+}
+
+/// [`left_jacobian_inverse`] at `φ = log(q)`, with cot(θ/2) read off the unit quaternion
+/// `q = (w, v)` as `|w| / |v|` instead of computed by `cos` and `sin` (θ/2 = atan2(|v|, |w|)
+/// for the rotation [`log`] returns). One trigonometric pair fewer per Jacobian of an orientation
+/// goal.
+#[inline]
+pub fn left_jacobian_inverse_at(phi: &Vector3<f64>, q: &UnitQuaternion<f64>) -> Matrix3<f64> {
+    let c = q.as_ref().coords;
+    left_jacobian_inverse_with(phi, |_| c.w.abs() / Vector3::new(c.x, c.y, c.z).norm())
+}
+
+#[inline]
+fn left_jacobian_inverse_with(phi: &Vector3<f64>, cot_half: impl FnOnce(f64) -> f64) -> Matrix3<f64> {
     let t2 = phi.norm_squared();
     let t = t2.sqrt();
-    let coef = if t < 1e-2 {
-        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
-    } else {
-        1.0 / t2 - (0.5 * t).cos() / (0.5 * t).sin() / (2.0 * t)
-    };
+    let coef = if t < 1e-2 { 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 } else { 1.0 / t2 - cot_half(t) / (2.0 * t) };
     let k = skew(phi);
     Matrix3::identity() - 0.5 * k + coef * (k * k)
 }
@@ -66,6 +77,21 @@ mod tests {
         ] {
             let q = UnitQuaternion::from_scaled_axis(phi);
             assert_relative_eq!(log(&q), phi, epsilon = 1e-12, max_relative = 1e-9);
+        }
+    }
+
+    /// The quaternion form of cot(θ/2) gives the same matrix as the trigonometric one, over
+    /// angles from the series' edge up to π (and for q and −q, which are the same rotation).
+    #[test]
+    fn jl_inverse_from_the_quaternion_equals_the_trigonometric_form() {
+        for k in 0..200 {
+            let angle = 1e-2 + (std::f64::consts::PI - 1e-2 - 1e-9) * k as f64 / 199.0;
+            let axis = Vector3::new(0.3, -0.5 + 0.01 * k as f64, 0.8).normalize();
+            let q = UnitQuaternion::from_scaled_axis(axis * angle);
+            for q in [q, UnitQuaternion::new_unchecked(-q.into_inner())] {
+                let phi = log(&q);
+                assert_relative_eq!(left_jacobian_inverse_at(&phi, &q), left_jacobian_inverse(&phi), epsilon = 1e-9);
+            }
         }
     }
 

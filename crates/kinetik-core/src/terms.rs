@@ -307,7 +307,11 @@ impl Term for Goal {
         let Some(jac) = jacobian else { return };
         let p = x.translation.vector;
         let rot0 = if self.has_position() { 3 } else { 0 };
-        let jl_inv = if self.has_rotation() { so3::left_jacobian_inverse(&e) } else { nalgebra::Matrix3::zeros() };
+        let jl_inv = if self.has_rotation() {
+            so3::left_jacobian_inverse_at(&e, &(x.rotation * self.target.rotation.inverse()))
+        } else {
+            nalgebra::Matrix3::zeros()
+        };
         let (has_p, has_r) = (self.has_position(), self.has_rotation());
         ctx.kinematics.for_each_column(ctx.rig, self.link, &p, |d, lin, ang| {
             if has_p {
