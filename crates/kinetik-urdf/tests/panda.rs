@@ -8,7 +8,7 @@ mod common;
 
 use std::f64::consts::FRAC_PI_4;
 
-use common::{Rng, data, max_diff, pose, rz};
+use common::{Rng, config, data, max_diff, pose, rz};
 use kinetik_core::nalgebra::{Isometry3, Vector3};
 use kinetik_core::{Actuation, rigs};
 use kinetik_urdf::{LoadOptions, MimicPolicy, Urdf, UrdfError, load_file};
@@ -35,8 +35,8 @@ fn arm_fk_matches_the_dh_rig_at_zero_and_random_poses() {
     // The zero pose itself (outside joint 4's range; FK does not care), then 20 configurations
     // uniformly within the limits.
     let mut configs = vec![vec![0.0; 7]];
-    let mut rng = Rng(5);
-    configs.extend((0..20).map(|_| rng.config(&dh)));
+    let mut rng = Rng::new(5);
+    configs.extend((0..20).map(|_| config(&mut rng, &dh)));
     for q in &configs {
         let a = pose(&urdf_rig, "panda_link8", q);
         let b = pose(&dh, rigs::TIP, q);
@@ -55,9 +55,9 @@ fn hand_tcp_is_the_flange_turned_by_minus_pi_over_4_and_moved_0_1034_along_z() {
     let rig = panda_urdf().chain("panda_link0", "panda_hand_tcp").unwrap();
     assert_eq!(rig.dof(), 7);
     let dh = rigs::panda();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for _ in 0..5 {
-        let q = rng.config(&dh);
+        let q = config(&mut rng, &dh);
         let want = pose(&dh, rigs::TIP, &q) * rz(-FRAC_PI_4) * Isometry3::translation(0.0, 0.0, 0.1034);
         assert!(max_diff(&pose(&rig, "panda_hand_tcp", &q), &want) < 1e-12);
     }
@@ -107,9 +107,9 @@ fn fingers_move_together_through_the_mimic() {
     // Seven arm joints and finger 1; finger 2 has no parameter of its own.
     assert_eq!(rig.dof(), 8);
     assert_eq!(rig.dof_names().last(), Some("panda_finger_joint1"));
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     for _ in 0..5 {
-        let q = rng.config(&rig);
+        let q = config(&mut rng, &rig);
         let s = q[7];
         let hand = pose(&rig, "panda_link8", &q) * rz(-FRAC_PI_4);
         let left = hand.inverse() * pose(&rig, "panda_leftfinger", &q);

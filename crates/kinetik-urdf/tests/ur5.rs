@@ -37,7 +37,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use common::{Rng, data, max_diff, pose, rz};
+use common::{Rng, config, data, max_diff, pose, rz};
 use kinetik_core::rigs;
 use kinetik_urdf::{LoadOptions, Urdf, UrdfError, load_file};
 
@@ -49,9 +49,9 @@ fn ur5_urdf() -> Urdf {
 
 fn configs() -> Vec<Vec<f64>> {
     let dh = rigs::ur5();
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let mut out = vec![vec![0.0; 6]];
-    out.extend((0..20).map(|_| rng.config(&dh)));
+    out.extend((0..20).map(|_| config(&mut rng, &dh)));
     out
 }
 

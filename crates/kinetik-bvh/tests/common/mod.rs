@@ -114,34 +114,18 @@ pub fn bvh_text(skel: &[Spec], frames: &[Vec<f64>], frame_time: f64) -> String {
     s
 }
 
-/// A small deterministic generator (SplitMix64).
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [lo, hi].
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-}
+/// The project's seeded generator (SplitMix64, itself checked against the published reference
+/// sequence in kinetik-core).
+pub use kinetik_core::sampling::SplitMix64 as Rng;
 
 /// Random frames for `skel`: rotations in [−180, 180] degrees, positions in [−50, 50].
 pub fn random_frames(skel: &[Spec], n: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     (0..n)
         .map(|_| {
             skel.iter()
                 .flat_map(|j| j.channels.iter())
-                .map(|c| if c.ends_with("rotation") { rng.range(-180.0, 180.0) } else { rng.range(-50.0, 50.0) })
+                .map(|c| if c.ends_with("rotation") { rng.uniform(-180.0, 180.0) } else { rng.uniform(-50.0, 50.0) })
                 .collect()
         })
         .collect()

@@ -144,27 +144,9 @@ impl Pose {
     }
 }
 
-/// SplitMix64, written out here so test configurations do not depend on kinetik's sampler.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed)
-    }
-
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
+/// The project's seeded generator (SplitMix64, itself checked against the published reference
+/// sequence in kinetik-core); the same numbers as the copy these tests used to carry.
+pub use kinetik::sampling::SplitMix64 as Rng;
 
 /// `count` configurations of `rig`, uniform within its limits shrunk by `margin` on each side
 /// (unbounded joints: within ±π).

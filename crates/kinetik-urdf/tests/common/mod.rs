@@ -9,37 +9,21 @@ pub fn data(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
 }
 
-/// A small deterministic generator (SplitMix64), so the random configurations are the same on
-/// every run and a failure can be reproduced.
-pub struct Rng(pub u64);
+/// The project's seeded generator (SplitMix64, itself checked against the published reference
+/// sequence in kinetik-core), so the random configurations are the same on every run and a
+/// failure can be reproduced.
+pub use kinetik_core::sampling::SplitMix64 as Rng;
 
-impl Rng {
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [lo, hi].
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
-    }
-
-    /// A configuration uniformly inside the rig's limits (finite ones; ±π for unlimited).
-    pub fn config(&mut self, rig: &Rig) -> Vec<f64> {
-        rig.limits()
-            .iter()
-            .map(|l| {
-                let (lo, hi) =
-                    if l.is_bounded() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
-                self.range(lo, hi)
-            })
-            .collect()
-    }
+/// A configuration uniformly inside the rig's limits (finite ones; ±π for unlimited).
+pub fn config(rng: &mut Rng, rig: &Rig) -> Vec<f64> {
+    rig.limits()
+        .iter()
+        .map(|l| {
+            let (lo, hi) =
+                if l.is_bounded() { (l.lower, l.upper) } else { (-std::f64::consts::PI, std::f64::consts::PI) };
+            rng.uniform(lo, hi)
+        })
+        .collect()
 }
 
 /// Pose of link `link` of `rig` at `q`.
