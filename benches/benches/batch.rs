@@ -8,8 +8,8 @@
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kinetik::lm::{LevenbergMarquardt, LmOptions};
-use kinetik::{Goal, Problem, RestartOptions, SolveReport, Solver, rigs};
+use kinetik::lm::LevenbergMarquardt;
+use kinetik::{Goal, Problem, RestartOptions, Restarting, SolveReport, Solver, rigs};
 use kinetik_benches::arm_cases;
 
 fn bench(c: &mut Criterion) {
@@ -25,12 +25,7 @@ fn bench(c: &mut Criterion) {
                     let mut p = Problem::new(rig.clone());
                     let g = p.add_goal(Goal::pose(tip, case.targets[0])).expect("valid goal");
                     let restarts = RestartOptions { max_restarts: 50, seed: 1, ..Default::default() };
-                    (
-                        p,
-                        g,
-                        LevenbergMarquardt::new(LmOptions { restarts, ..Default::default() }),
-                        SolveReport::default(),
-                    )
+                    (p, g, Restarting::new(LevenbergMarquardt::default(), restarts, None), SolveReport::default())
                 };
                 let out = kinetik::batch::map_chunks(&case.targets, threads, init, |(p, g, s, r), _, t| {
                     p.set_goal_target(*g, *t).expect("finite target");
@@ -49,7 +44,7 @@ fn bench(c: &mut Criterion) {
                 let mut p = Problem::new(rig.clone());
                 let g = p.add_goal(Goal::pose(tip, targets[0])).expect("valid goal");
                 let restarts = RestartOptions { max_restarts: 50, seed: 1, ..Default::default() };
-                let mut s = LevenbergMarquardt::new(LmOptions { restarts, ..Default::default() });
+                let mut s = Restarting::new(LevenbergMarquardt::default(), restarts, None);
                 let mut r = SolveReport::default();
                 targets
                     .iter()

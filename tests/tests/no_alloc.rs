@@ -3,7 +3,9 @@
 //! and so does a tracker frame.
 
 use kinetik_core::nalgebra::Isometry3;
-use kinetik_core::{Goal, Problem, Regularization, RestartOptions, SolveReport, Solver, SolverOptions, rigs};
+use kinetik_core::{
+    Goal, Problem, Regularization, RestartOptions, Restarting, SolveReport, Solver, SolverOptions, rigs,
+};
 use kinetik_testkit::allocations_in;
 use kinetik_tests::reachable_targets;
 
@@ -13,23 +15,15 @@ static GLOBAL: kinetik_testkit::CountingAllocator = kinetik_testkit::CountingAll
 fn native(restarts: usize) -> Vec<(&'static str, Box<dyn Solver>)> {
     let restarts = RestartOptions { max_restarts: restarts, seed: 3, ..Default::default() };
     let solver = SolverOptions { record_history: true, ..Default::default() };
+    let lm =
+        kinetik::lm::LevenbergMarquardt::new(kinetik::lm::LmOptions { solver: solver.clone(), ..Default::default() });
+    let gn = kinetik::gauss_newton::GaussNewton::new(kinetik::gauss_newton::GaussNewtonOptions {
+        solver,
+        ..Default::default()
+    });
     vec![
-        (
-            "lm",
-            Box::new(kinetik::lm::LevenbergMarquardt::new(kinetik::lm::LmOptions {
-                solver: solver.clone(),
-                restarts: restarts.clone(),
-                ..Default::default()
-            })),
-        ),
-        (
-            "gauss-newton",
-            Box::new(kinetik::gauss_newton::GaussNewton::new(kinetik::gauss_newton::GaussNewtonOptions {
-                solver,
-                restarts,
-                ..Default::default()
-            })),
-        ),
+        ("lm", Box::new(Restarting::new(lm, restarts.clone(), None))),
+        ("gauss-newton", Box::new(Restarting::new(gn, restarts, None))),
     ]
 }
 
@@ -44,7 +38,7 @@ fn warm_native_solves_allocate_nothing() {
     let tip = rig.link_id(rigs::TIP).unwrap();
     let mut p = Problem::new(rig.clone());
     let g = p.add_goal(Goal::pose(tip, Isometry3::identity())).unwrap();
-    let reg = p.add_regularization(Regularization::toward_zero(7, 1e-9)).unwrap();
+    let reg = p.add_term(Regularization::toward_zero(7, 1e-9)).unwrap();
     let targets = reachable_targets(&rig, p.bounds(), tip, 40, 5);
     let q0 = rig.zero_pose();
     for restarts in [0, 20] {

@@ -185,7 +185,7 @@ fn check_goal_errors(name: &str, p: &Problem, r: &SolveReport) {
     let rig: Rig = p.rig().clone();
     assert_eq!(r.goal_errors.len(), p.goal_count(), "{name}: one error per goal");
     let mut real_ok = true;
-    for (g, e) in p.goals().zip(&r.goal_errors) {
+    for (g, e) in p.goals().iter().zip(&r.goal_errors) {
         let x = link_pose(&rig, g.link(), &r.q).unwrap() * g.tool();
         let t = g.target();
         let pos =
@@ -249,7 +249,7 @@ fn build_problem(rig: &Rig, target: Isometry3<f64>, e: &Extras) -> Problem {
     let goal = if e.tool { goal.with_tool(Isometry3::translation(0.0, 0.1, 0.0)) } else { goal };
     p.add_goal(goal.with_weight(e.goal_weight)).unwrap();
     if let Some(w) = e.reg_weight {
-        p.add_regularization(Regularization::toward(vec![0.3; n], w)).unwrap();
+        p.add_term(Regularization::toward(vec![0.3; n], w)).unwrap();
     }
     if let Some(mu) = e.penalty_mu {
         // Soft limits inside the hard ones, and an eq. 19 one-sided penalty on θ₀.
@@ -259,11 +259,11 @@ fn build_problem(rig: &Rig, target: Isometry3<f64>, e: &Extras) -> Problem {
         let lower: Vec<f64> = lower;
         let (lower, upper) =
             lower.into_iter().zip(upper).map(|(l, u): (f64, f64)| if l <= u { (l, u) } else { (l, l) }).unzip();
-        p.add_joint_limit_penalty(JointLimitPenalty::new(lower, upper, mu)).unwrap();
-        p.add_one_sided_penalty(OneSidedPenalty::new(0, Side::AtLeast, 0.0, mu)).unwrap();
+        p.add_term(JointLimitPenalty::new(lower, upper, mu)).unwrap();
+        p.add_term(OneSidedPenalty::new(0, Side::AtLeast, 0.0, mu)).unwrap();
     }
     if let Some(w) = e.prior_weight {
-        p.add_pose_prior(PosePrior::nearest(vec![vec![0.0; n], vec![0.5; n]], w)).unwrap();
+        p.add_term(PosePrior::nearest(vec![vec![0.0; n], vec![0.5; n]], w)).unwrap();
     }
     p
 }
@@ -432,7 +432,7 @@ fn time_budgets_are_kept() {
     let tip = rig.link_id(rigs::TIP).unwrap();
     let mut p = Problem::new(rig.clone());
     p.add_goal(Goal::pose(tip, Isometry3::translation(5.0, 1.0, 0.5))).unwrap();
-    p.add_regularization(Regularization::toward_zero(rig.dof(), 1e-9)).unwrap();
+    p.add_term(Regularization::toward_zero(rig.dof(), 1e-9)).unwrap();
     let q0 = vec![0.1; rig.dof()];
     for budget in [Duration::ZERO, Duration::from_millis(2), Duration::from_millis(20)] {
         for c in candidates() {

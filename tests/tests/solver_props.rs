@@ -59,7 +59,7 @@ proptest! {
         let t = Isometry3::from_parts(Translation3::from(Vector3::from(target)), UnitQuaternion::from_scaled_axis(Vector3::from(rot)));
         p.add_goal(Goal::pose(tip, t).with_weight(weight)).unwrap();
         if reg > 0.0 {
-            p.add_regularization(Regularization::toward_zero(n, reg)).unwrap();
+            p.add_term(Regularization::toward_zero(n, reg)).unwrap();
         }
         for c in candidates() {
             let mut s = c.make();

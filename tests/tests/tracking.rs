@@ -115,7 +115,7 @@ fn reset_and_problem_mut_between_frames() {
     let target = kinetik::kinematics::link_pose(&rig, tip, &q_star).unwrap();
     let mut p = Problem::new(rig.clone());
     let g = p.add_goal(Goal::pose(tip, target)).unwrap();
-    let reg = p.add_regularization(kinetik::Regularization::toward(rig.zero_pose(), 1e-9)).unwrap();
+    let reg = p.add_term(kinetik::Regularization::toward(rig.zero_pose(), 1e-9)).unwrap();
     let lm = kinetik::lm::LevenbergMarquardt::default();
     let mut tr = Tracker::new(p, lm, &rig.zero_pose(), 1e-6).unwrap();
     let far = vec![10.0; 7];

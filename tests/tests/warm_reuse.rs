@@ -42,7 +42,7 @@ fn pose_problem(rig: &Rig, q_target: &[f64]) -> (Problem, LinkId) {
     let tip = LinkId::new(rig.link_count() - 1);
     let mut p = Problem::new(rig.clone());
     p.add_goal(Goal::pose(tip, link_pose(rig, tip, q_target).unwrap())).unwrap();
-    p.add_regularization(kinetik::Regularization::toward_zero(rig.dof(), 1e-6)).unwrap();
+    p.add_term(kinetik::Regularization::toward_zero(rig.dof(), 1e-6)).unwrap();
     (p, tip)
 }
 

@@ -3,7 +3,8 @@
 
 use std::time::{Duration, Instant};
 
-use kinetik_core::{Error, Result, StopRule, Termination};
+use kinetik_core::driver::{Iterate, Next, StepRecord, iterate};
+use kinetik_core::{Error, Result, Stagnation, StagnationRule, StopRule, Termination};
 
 use crate::line::{Line, bracket_and_brent};
 use crate::options::{CcdOptions, SweepOrder};
@@ -61,66 +62,76 @@ pub fn minimize_black_box(
         }
         q[i] = q[i].clamp(lower[i], upper[i]);
     }
-    let tol = crate::solver::line_tol(options);
     let stop = StopRule::new(&options.solver, started);
-    let mut fcur = f(q);
-    let mut report = BlackBoxReport {
-        termination: Termination::NotStarted,
-        initial_cost: fcur,
-        final_cost: fcur,
-        sweeps: 0,
-        evaluations: 1,
-        elapsed: Duration::ZERO,
-    };
-    report.termination = if !fcur.is_finite() {
-        Termination::NumericalFailure
-    } else if fcur <= options.solver.cost_tolerance {
-        Termination::CostTolerance
+    let f0 = f(q);
+    let mut sweeps = BlackBoxSweeps { f, q, lower, upper, options, evaluations: 1 };
+    let (termination, sweeps_run, final_cost) = if !f0.is_finite() {
+        (Termination::NumericalFailure, 0, f0)
+    } else if f0 <= options.solver.cost_tolerance {
+        (Termination::CostTolerance, 0, f0)
     } else {
-        loop {
-            report.sweeps += 1;
-            let before = fcur;
-            let mut step2 = 0.0;
-            for k in 0..n {
-                let i = match options.order {
-                    SweepOrder::TipToRoot => n - 1 - k,
-                    SweepOrder::RootToTip => k,
-                };
-                let (lo, hi) = (lower[i], upper[i]);
-                if lo >= hi {
-                    continue;
-                }
-                let x0 = q[i];
-                let (x, fx, evals) = {
-                    let mut line = Line::new(
-                        |x| {
-                            q[i] = x;
-                            f(q)
-                        },
-                        options.max_line_evaluations,
-                    );
-                    let (x, fx) = bracket_and_brent(&mut line, x0, fcur, lo, hi, options.bracket_step, &tol);
-                    (x, fx, line.evals)
-                };
-                report.evaluations += evals;
-                if fx < fcur {
-                    q[i] = x;
-                    step2 += (x - x0) * (x - x0);
-                    fcur = fx;
-                } else {
-                    q[i] = x0;
-                }
+        iterate(&mut sweeps, f0, &stop, &mut Stagnation::new(StagnationRule::OFF, 0.0), None)
+    };
+    Ok(BlackBoxReport {
+        termination,
+        initial_cost: f0,
+        final_cost,
+        sweeps: sweeps_run,
+        evaluations: sweeps.evaluations,
+        elapsed: started.elapsed(),
+    })
+}
+
+/// The black-box sweeps as the driver's loop runs them: one sweep per iteration.
+struct BlackBoxSweeps<'a, F> {
+    f: F,
+    q: &'a mut [f64],
+    lower: &'a [f64],
+    upper: &'a [f64],
+    options: &'a CcdOptions,
+    evaluations: usize,
+}
+
+impl<F: FnMut(&[f64]) -> f64> Iterate for BlackBoxSweeps<'_, F> {
+    fn next_iter(&mut self, mut fcur: f64) -> Next {
+        let BlackBoxSweeps { f, q, lower, upper, options, evaluations } = self;
+        let tol = crate::solver::line_tol(options);
+        let n = q.len();
+        let mut step2 = 0.0;
+        for k in 0..n {
+            let i = match options.order {
+                SweepOrder::TipToRoot => n - 1 - k,
+                SweepOrder::RootToTip => k,
+            };
+            let (lo, hi) = (lower[i], upper[i]);
+            if lo >= hi {
+                continue;
             }
-            let q_norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if let Some(t) = stop.after_step(before, fcur, step2.sqrt(), q_norm, f64::NAN) {
-                break t;
-            }
-            if let Some(t) = stop.budget(report.sweeps) {
-                break t;
+            let x0 = q[i];
+            let (x, fx, evals) = {
+                let mut line = Line::new(
+                    |x| {
+                        q[i] = x;
+                        f(q)
+                    },
+                    options.max_line_evaluations,
+                );
+                let (x, fx) = bracket_and_brent(&mut line, x0, fcur, lo, hi, options.bracket_step, &tol);
+                (x, fx, line.evals)
+            };
+            *evaluations += evals;
+            if fx < fcur {
+                q[i] = x;
+                step2 += (x - x0) * (x - x0);
+                fcur = fx;
+            } else {
+                q[i] = x0;
             }
         }
-    };
-    report.final_cost = fcur;
-    report.elapsed = started.elapsed();
-    Ok(report)
+        Next::Moved(StepRecord { cost: fcur, step_norm: step2.sqrt(), gradient_norm: f64::NAN, damping: 0.0 })
+    }
+
+    fn q(&self) -> &[f64] {
+        self.q
+    }
 }

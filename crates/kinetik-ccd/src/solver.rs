@@ -1,13 +1,13 @@
 //! The CCD solver on kinetik problems: sweeps, O(goals) substeps, stopping and reporting.
 
 use std::f64::consts::TAU;
-use std::time::Instant;
 
+use kinetik_core::driver::{Counted, Method, Next, StepRecord, drive};
 use kinetik_core::kinematics::joint_value;
 use kinetik_core::nalgebra::{Isometry3, Matrix3, Vector3};
 use kinetik_core::{
-    Actuation, Block, Error, EvalContext, Goal, GoalKind, IterationRecord, JointKind, Problem, Result, Rig,
-    SolveReport, Solver, StopRule, Termination, Workspace, initial_point,
+    Actuation, Attempt, Error, EvalContext, Goal, GoalKind, JointKind, Kinematics, Problem, Result, SolveReport,
+    Solver, SolverOptions, StagnationRule, Workspace,
 };
 
 use crate::line::{Line, LineTol, bracket_and_brent, newton};
@@ -90,9 +90,9 @@ struct Scratch {
     q: Vec<f64>,
     /// Link frames: FK at the sweep start, updated on the fly (root-to-tip) or for the
     /// joints changed (tip-to-root).
-    frames: Vec<Isometry3<f64>>,
-    /// Block index of each goal, in goal order.
-    goal_block: Vec<usize>,
+    kin: Kinematics,
+    /// Sweeps run in this solve.
+    sweep: usize,
     /// Current tool frame (root frame) and cost of each goal.
     goal_frames: Vec<Isometry3<f64>>,
     goal_costs: Vec<f64>,
@@ -114,13 +114,6 @@ struct Scratch {
     rbuf: Vec<f64>,
 }
 
-fn goal_at(problem: &Problem, block: usize) -> &Goal {
-    match &problem.blocks()[block] {
-        Block::Goal(g) => g,
-        _ => unreachable!("goal_block holds goal blocks only"),
-    }
-}
-
 #[inline]
 fn goal_cost(goal: &Goal, x: &Isometry3<f64>) -> f64 {
     let mut r = [0.0; 6];
@@ -128,20 +121,10 @@ fn goal_cost(goal: &Goal, x: &Isometry3<f64>) -> f64 {
     r.iter().map(|v| v * v).sum()
 }
 
-/// FK with exactly the arithmetic of [`kinetik_core::Kinematics::update_unchecked`].
-fn fk_into(rig: &Rig, q: &[f64], frames: &mut [Isometry3<f64>]) {
-    frames[0] = Isometry3::identity();
-    for (i, joint) in rig.joints().iter().enumerate() {
-        let parent = frames[joint.parent.index()];
-        frames[i + 1] = parent * joint.origin * joint.kind.motion(joint_value(joint.actuation, q));
-    }
-}
-
 fn nonkin_cost(problem: &Problem, blocks: &[usize], q: &[f64], ws: &Workspace, rbuf: &mut [f64]) -> f64 {
     let ctx = EvalContext { rig: problem.rig(), q, kinematics: &ws.kinematics };
     let mut s = 0.0;
-    for &b in blocks {
-        let t = problem.blocks()[b].term();
+    for t in blocks.iter().filter_map(|&b| problem.term(b)) {
         let r = &mut rbuf[..t.dim()];
         t.evaluate(&ctx, r, None);
         s += r.iter().map(|v| v * v).sum::<f64>();
@@ -224,17 +207,21 @@ impl Ccd {
         }
         let s = &mut self.s;
         let (nj, ng) = (rig.joints().len(), problem.goal_count());
-        s.frames.resize(rig.link_count(), Isometry3::identity());
-        s.goal_block.clear();
+        if s.kin.frames().len() != rig.link_count() {
+            s.kin = Kinematics::new(rig);
+        }
         s.nonkin.clear();
         s.kin_other = false;
         let mut max_dim = 0;
-        for (i, b) in problem.blocks().iter().enumerate() {
-            max_dim = max_dim.max(b.term().dim());
-            match b {
-                Block::Goal(_) => s.goal_block.push(i),
-                other if other.term().uses_kinematics() => s.kin_other = true,
-                _ => s.nonkin.push(i),
+        for (i, t) in problem.terms().enumerate() {
+            max_dim = max_dim.max(t.dim());
+            if problem.goal_of_block(i).is_some() {
+                continue;
+            }
+            if t.uses_kinematics() {
+                s.kin_other = true;
+            } else {
+                s.nonkin.push(i);
             }
         }
         s.rbuf.resize(max_dim, 0.0);
@@ -244,8 +231,8 @@ impl Ccd {
         // Affected goals per joint: walk each goal's parent chain (count, prefix-sum, fill).
         s.aff_start.clear();
         s.aff_start.resize(nj + 1, 0);
-        for &b in &s.goal_block {
-            let mut link = goal_at(problem, b).link();
+        for goal in problem.goals() {
+            let mut link = goal.link();
             while let Some(j) = rig.links()[link.index()].parent_joint {
                 s.aff_start[j.index() + 1] += 1;
                 link = rig.joints()[j.index()].parent;
@@ -257,8 +244,8 @@ impl Ccd {
         s.aff.resize(s.aff_start[nj], 0);
         s.fill.clear();
         s.fill.extend_from_slice(&s.aff_start[..nj]);
-        for (g, &b) in s.goal_block.iter().enumerate() {
-            let mut link = goal_at(problem, b).link();
+        for (g, goal) in problem.goals().iter().enumerate() {
+            let mut link = goal.link();
             while let Some(j) = rig.links()[link.index()].parent_joint {
                 s.aff[s.fill[j.index()]] = g;
                 s.fill[j.index()] += 1;
@@ -281,9 +268,8 @@ impl Ccd {
     /// Recomputes every goal's tool frame and cost, and the θ-only terms' cost, from `frames`.
     fn refresh_goals(&mut self, problem: &Problem) {
         let s = &mut self.s;
-        for (g, &b) in s.goal_block.iter().enumerate() {
-            let goal = goal_at(problem, b);
-            let x = s.frames[goal.link().index()] * goal.tool();
+        for (g, goal) in problem.goals().iter().enumerate() {
+            let x = s.kin.frames()[goal.link().index()] * goal.tool();
             s.goal_frames[g] = x;
             s.goal_costs[g] = goal_cost(goal, &x);
         }
@@ -322,7 +308,7 @@ impl Ccd {
         for (k, &g) in aff.iter().enumerate() {
             let gf = s.goal_frames[g];
             s.rel[k] = child.inv_mul(&gf);
-            let goal = goal_at(problem, s.goal_block[g]);
+            let goal = &problem.goals()[g];
             let target = goal.target();
             let kind = goal.kind();
             if kind != GoalKind::Orientation {
@@ -381,7 +367,7 @@ impl Ccd {
         let child = jf * joint.kind.motion(v);
         let mut f = 0.0;
         for (k, &g) in s.aff[s.aff_start[j]..s.aff_start[j + 1]].iter().enumerate() {
-            f += goal_cost(goal_at(problem, s.goal_block[g]), &(child * s.rel[k]));
+            f += goal_cost(&problem.goals()[g], &(child * s.rel[k]));
         }
         if !s.nonkin.is_empty() {
             f += nonkin_cost(problem, &s.nonkin, &s.q, ws, &mut s.rbuf);
@@ -401,7 +387,7 @@ impl Ccd {
         problem.check(q, ws)?;
         self.s.q.clear();
         self.s.q.extend_from_slice(q);
-        fk_into(problem.rig(), q, &mut self.s.frames);
+        self.s.kin.update_unchecked(problem.rig(), q);
         self.refresh_goals(problem);
         let path = self.path(dof);
         let ws = self.ws.as_mut().expect("workspace made in setup");
@@ -411,7 +397,7 @@ impl Ccd {
         }
         let j = self.s.dof_joint[dof];
         let joint = &problem.rig().joints()[j];
-        let jf = self.s.frames[joint.parent.index()] * joint.origin;
+        let jf = self.s.kin.frames()[joint.parent.index()] * joint.origin;
         self.prepare(problem, j, &jf, q[dof]);
         let s = &mut self.s;
         let aff = &s.aff[s.aff_start[j]..s.aff_start[j + 1]];
@@ -428,71 +414,9 @@ impl Ccd {
         problem: &Problem,
         q0: &[f64],
         report: &mut SolveReport,
-        mut trace: impl FnMut(&SubstepInfo<'_>),
+        trace: impl FnMut(&SubstepInfo<'_>),
     ) -> Result<()> {
-        let started = Instant::now();
-        self.options.validate()?;
-        report.reset(self.name());
-        initial_point(problem, q0, &mut self.s.q)?;
-        self.setup(problem);
-        let ws = self.ws.as_mut().expect("workspace made in setup");
-        problem.check(&self.s.q, ws)?;
-        let shared = self.options.solver.clone(); // no heap data: no allocation
-        let stop = StopRule::new(&shared, started);
-        let mut f = problem.evaluate_unchecked(&self.s.q, ws, false);
-        report.residual_evaluations += 1;
-        report.initial_cost = f;
-        let termination = if !f.is_finite() {
-            Termination::NumericalFailure
-        } else if f <= shared.cost_tolerance {
-            Termination::CostTolerance
-        } else if stop.goals_met(problem, &ws.kinematics) {
-            Termination::GoalTolerance
-        } else {
-            let mut sweep = 0;
-            loop {
-                sweep += 1;
-                let before = f;
-                let (step2, evals) = self.sweep(problem, sweep, f, &mut trace);
-                let ws = self.ws.as_mut().expect("workspace made in setup");
-                // One full evaluation per sweep: the exact f for the stopping tests, and the FK
-                // the next sweep starts from (it also discards the O(goals) bookkeeping's
-                // rounding).
-                f = problem.evaluate_unchecked(&self.s.q, ws, false);
-                report.residual_evaluations += evals + 1;
-                report.iterations = sweep;
-                let q_norm = self.s.q.iter().map(|x| x * x).sum::<f64>().sqrt();
-                if shared.record_history {
-                    report.history.push(IterationRecord {
-                        iteration: sweep,
-                        cost: f,
-                        cost_change: before - f,
-                        gradient_norm: f64::NAN,
-                        step_norm: step2.sqrt(),
-                        damping: 0.0,
-                        accepted: step2 > 0.0,
-                    });
-                }
-                if !f.is_finite() {
-                    break Termination::NumericalFailure;
-                }
-                if stop.goals_met(problem, &ws.kinematics) {
-                    break Termination::GoalTolerance;
-                }
-                if let Some(t) = stop.after_step(before, f, step2.sqrt(), q_norm, f64::NAN) {
-                    break t;
-                }
-                if let Some(t) = stop.budget(sweep) {
-                    break t;
-                }
-            }
-        };
-        report.termination = termination;
-        // Every path ends with a full evaluation at θ (the initial one, or the one after the last
-        // sweep), so its frames and cost are reused rather than computed again.
-        let ws = self.ws.as_ref().expect("workspace made in setup");
-        report.finish_evaluated(problem, &self.s.q, f, ws, started);
-        Ok(())
+        drive(&mut Traced { ccd: self, trace }, problem, q0, report, &Attempt::single())
     }
 
     /// One sweep from θ = `self.s.q` with `ws.kinematics` holding FK at θ and f = `f0`.
@@ -506,7 +430,7 @@ impl Ccd {
     ) -> (f64, usize) {
         let rig = problem.rig();
         let ws = self.ws.as_ref().expect("workspace made in setup");
-        self.s.frames.copy_from_slice(ws.kinematics.frames());
+        self.s.kin.frames_mut().copy_from_slice(ws.kinematics.frames());
         self.refresh_goals(problem);
         let nj = rig.joints().len();
         let (mut step2, mut evals, mut f) = (0.0, 0usize, f0);
@@ -528,8 +452,8 @@ impl Ccd {
             }
             if order == SweepOrder::RootToTip {
                 // Rebuild this joint's child frame from its (already current) parent: O(1).
-                let jf = self.s.frames[joint.parent.index()] * joint.origin;
-                self.s.frames[j + 1] = jf * joint.kind.motion(joint_value(joint.actuation, &self.s.q));
+                let jf = self.s.kin.frames()[joint.parent.index()] * joint.origin;
+                self.s.kin.frames_mut()[j + 1] = jf * joint.kind.motion(joint_value(joint.actuation, &self.s.q));
             }
         }
         (step2, evals)
@@ -554,7 +478,7 @@ impl Ccd {
         let tol = line_tol(o);
         if fast && evaluation == Evaluation::FullFk {
             // The naive baseline: a full FK before every substep, as well as for every trial.
-            fk_into(rig, &self.s.q, &mut self.s.frames);
+            self.s.kin.update_unchecked(rig, &self.s.q);
             self.refresh_goals(problem);
         }
         let n_aff = self.s.aff_start[j + 1] - self.s.aff_start[j];
@@ -567,7 +491,7 @@ impl Ccd {
             JointKind::Revolute { .. } => (lo.max(vc - window), hi.min(vc + window)),
             _ => (lo, hi),
         };
-        let jf = self.s.frames[joint.parent.index()] * joint.origin;
+        let jf = self.s.kin.frames()[joint.parent.index()] * joint.origin;
         let sur = if fast && !self.s.followed[d] { self.prepare(problem, j, &jf, vc) } else { None };
         // The closed form is the exact minimiser: skip the refinement.
         let exact = sur.is_some_and(|x| x.exact) && !self.s.kin_other;
@@ -616,12 +540,12 @@ impl Ccd {
                 for (k, &g) in s.aff[s.aff_start[j]..s.aff_start[j + 1]].iter().enumerate() {
                     let x = child * s.rel[k];
                     s.goal_frames[g] = x;
-                    s.goal_costs[g] = goal_cost(goal_at(problem, s.goal_block[g]), &x);
+                    s.goal_costs[g] = goal_cost(&problem.goals()[g], &x);
                 }
                 if !s.nonkin.is_empty() {
                     s.nonkin_cost = nonkin_cost(problem, &s.nonkin, &s.q, ws, &mut s.rbuf);
                 }
-                s.frames[j + 1] = child;
+                s.kin.frames_mut()[j + 1] = child;
                 s.goal_costs.iter().sum::<f64>() + s.nonkin_cost
             }
             (SubstepPath::Full, true) => bf,
@@ -629,7 +553,7 @@ impl Ccd {
         if accepted && path == SubstepPath::Full && evaluation == Evaluation::Incremental {
             // A mimic or kinematic term may have moved any frame: refresh them all (O(n), as
             // was every trial of this substep).
-            fk_into(rig, &self.s.q, &mut self.s.frames);
+            self.s.kin.update_unchecked(rig, &self.s.q);
             self.refresh_goals(problem);
         }
         trace(&SubstepInfo {
@@ -648,6 +572,75 @@ impl Ccd {
     }
 }
 
+/// CCD with a substep callback, as the driver runs it: a sweep is one iteration, followed by
+/// one full evaluation (the exact f for the stopping tests, and the FK the next sweep starts
+/// from; it also discards the O(goals) bookkeeping's rounding).
+struct Traced<'a, F> {
+    ccd: &'a mut Ccd,
+    trace: F,
+}
+
+impl<F: FnMut(&SubstepInfo<'_>)> Method for Traced<'_, F> {
+    fn name(&self) -> &'static str {
+        "ccd"
+    }
+
+    fn options(&self) -> &SolverOptions {
+        &self.ccd.options.solver
+    }
+
+    fn validate(&self) -> Result<()> {
+        self.ccd.options.validate()
+    }
+
+    fn stagnation(&self) -> StagnationRule {
+        StagnationRule::OFF // sweeps are cheap and CCD's progress uneven: never abandoned early
+    }
+
+    fn prepare(&mut self, problem: &Problem) -> Result<()> {
+        let ccd = &mut *self.ccd;
+        ccd.setup(problem);
+        ccd.s.sweep = 0;
+        ccd.s.q.clear();
+        ccd.s.q.resize(problem.dof(), 0.0);
+        problem.check(&ccd.s.q, ccd.ws.as_ref().expect("workspace made in setup"))
+    }
+
+    fn start_point(&mut self) -> &mut Vec<f64> {
+        &mut self.ccd.s.q
+    }
+
+    fn start_frames(&mut self, problem: &Problem) {
+        let ccd = &mut *self.ccd;
+        let ws = ccd.ws.as_mut().expect("workspace made in setup");
+        ws.kinematics.update_unchecked(problem.rig(), &ccd.s.q);
+    }
+
+    fn start_cost(&mut self, p: &mut Counted<'_>, _with_jacobian: bool) -> f64 {
+        let ccd = &mut *self.ccd;
+        let ws = ccd.ws.as_mut().expect("workspace made in setup");
+        p.evaluate_terms(&ccd.s.q, ws, false) // CCD never needs J
+    }
+
+    fn next_iter(&mut self, p: &mut Counted<'_>, f: f64) -> Next {
+        let ccd = &mut *self.ccd;
+        ccd.s.sweep += 1;
+        let (step2, evals) = ccd.sweep(p.problem(), ccd.s.sweep, f, &mut self.trace);
+        p.count_residuals(evals);
+        let ws = ccd.ws.as_mut().expect("workspace made in setup");
+        let cost = p.evaluate(&ccd.s.q, ws, false);
+        Next::Moved(StepRecord { cost, step_norm: step2.sqrt(), gradient_norm: f64::NAN, damping: 0.0 })
+    }
+
+    fn q(&self) -> &[f64] {
+        &self.ccd.s.q
+    }
+
+    fn workspace(&self) -> &Workspace {
+        self.ccd.ws.as_ref().expect("workspace made in setup")
+    }
+}
+
 impl Solver for Ccd {
     fn name(&self) -> &'static str {
         "ccd"
@@ -655,5 +648,15 @@ impl Solver for Ccd {
 
     fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
         self.solve_traced(problem, q0, report, |_| {})
+    }
+
+    fn solve_attempt(
+        &mut self,
+        problem: &Problem,
+        q0: &[f64],
+        report: &mut SolveReport,
+        attempt: &Attempt,
+    ) -> Result<()> {
+        drive(&mut Traced { ccd: self, trace: |_: &SubstepInfo<'_>| {} }, problem, q0, report, attempt)
     }
 }

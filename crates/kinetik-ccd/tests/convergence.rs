@@ -17,7 +17,7 @@ const ROT_TOL: f64 = 1e-3;
 fn position_success(n: usize, trials: usize, order: SweepOrder, seed: u64) -> usize {
     let rig = rigs::serial_chain(n, 1.0 / n as f64, false).unwrap();
     let tip = rig.link_id(rigs::TIP).unwrap();
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut opts = CcdOptions::default();
     opts.order = order;
     opts.solver.max_iterations = 3000;
@@ -56,7 +56,7 @@ fn reaches_position_targets_on_chains_of_2_to_200_joints() {
 
 fn pose_success_rate(rig: &Rig, trials: usize, seed: u64, from_near: bool) -> f64 {
     let tip = rig.link_id(rigs::TIP).unwrap();
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut opts = CcdOptions::default();
     opts.solver.max_iterations = 2000;
     let mut solver = Ccd::new(opts);

@@ -32,9 +32,9 @@ fn warm_solve_allocates_nothing() {
         let mut p = Problem::new(rig.clone());
         p.add_goal(Goal::pose(tip, Isometry3::translation(0.3, 0.1, 0.5))).unwrap();
         p.add_goal(Goal::position(rig.link_ids().nth(3).unwrap(), Point3::new(0.1, 0.0, 0.2))).unwrap();
-        p.add_regularization(Regularization::toward_zero(n, 1e-3)).unwrap();
-        p.add_pose_prior(PosePrior::nearest(vec![vec![0.1; n], vec![-0.1; n]], 1e-3)).unwrap();
-        p.add_joint_limit_penalty(JointLimitPenalty::from_rig(&rig, 1e-2)).unwrap();
+        p.add_term(Regularization::toward_zero(n, 1e-3)).unwrap();
+        p.add_term(PosePrior::nearest(vec![vec![0.1; n], vec![-0.1; n]], 1e-3)).unwrap();
+        p.add_term(JointLimitPenalty::from_rig(&rig, 1e-2)).unwrap();
         let q0 = rig.mid_pose();
         for mode in [CcdMode::Fast, CcdMode::BlackBox] {
             for order in [SweepOrder::TipToRoot, SweepOrder::RootToTip] {

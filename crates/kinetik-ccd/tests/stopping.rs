@@ -86,7 +86,7 @@ fn setup_mistakes_are_errors_and_nonconvergence_is_not() {
 #[test]
 fn reaches_several_goals_on_a_tree() {
     let rig = rigs::humanoid();
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     let mut ok = 0;
     let trials = 20;
     for _ in 0..trials {

@@ -58,8 +58,8 @@ proptest! {
         // A sweep traces no substep only if no parameter can change f: none free, or f does not
         // depend on any (only goals, on links no parameter moves: a case the generator makes).
         let all_frozen = p.bounds().lower().iter().zip(p.bounds().upper()).all(|(l, u)| l >= u);
-        let f_depends_on_q = p.blocks().iter().any(|b| !matches!(b, kinetik_core::Block::Goal(_)))
-            || p.goals().any(|g| (0..rig.dof()).any(|d| rig.dof_moves_link(d, g.link())));
+        let f_depends_on_q = (0..p.block_count()).any(|b| p.goal_of_block(b).is_none())
+            || p.goals().iter().any(|g| (0..rig.dof()).any(|d| rig.dof_moves_link(d, g.link())));
         prop_assert!(report.iterations == 0 || substeps > 0 || rig.dof() == 0 || all_frozen || !f_depends_on_q);
     }
 
@@ -132,8 +132,7 @@ fn full_path_for_mimic_parameters_and_kinematic_terms() {
     let q = [0.1, 0.2];
     assert_eq!(s.substep_cost(&p, &q, 0, 0.3).unwrap().1, SubstepPath::Incremental);
     assert_eq!(s.substep_cost(&p, &q, 1, 0.3).unwrap().1, SubstepPath::Full);
-    p.add_constraint_penalty(ConstraintPenalty::new(Box::new(common::AboveFloor { link: tip, floor: 0.0 }), 1.0))
-        .unwrap();
+    p.add_term(ConstraintPenalty::new(Box::new(common::AboveFloor { link: tip, floor: 0.0 }), 1.0)).unwrap();
     assert_eq!(s.substep_cost(&p, &q, 0, 0.3).unwrap().1, SubstepPath::Full);
     // And the mimic rig is still solved (the target is FK of a configuration).
     let target = kinetik_core::kinematics::link_pose(&rig, tip, &[0.7, -0.4]).unwrap().translation.vector;

@@ -215,7 +215,7 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
             if rotation { a.follow_weight } else { POSITION_FOLLOW }
         })
         .collect();
-    let follow = problem.add_regularization(Regularization::new(weights, clip[0].clone()))?;
+    let follow = problem.add_term(Regularization::new(weights, clip[0].clone()))?;
     let config = SolverConfig {
         options: Some(SolverOptions { max_iterations: a.max_iters, ..Default::default() }),
         restarts: RestartOptions::default(),

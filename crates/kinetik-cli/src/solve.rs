@@ -204,10 +204,10 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         }
         match &prior {
             Some(Prior::Nearest(pp)) => {
-                p.add_pose_prior(pp.clone())?;
+                p.add_term(pp.clone())?;
             }
             Some(Prior::Gaussian(gp)) => {
-                p.add_gaussian_prior(gp.clone())?;
+                p.add_term(gp.clone())?;
             }
             None => {}
         }

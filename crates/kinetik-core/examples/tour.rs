@@ -26,8 +26,8 @@ fn main() -> Result<(), kinetik_core::Error> {
             let link = rig.link_id(e)?;
             p.add_goal(Goal::pose(link, link_pose(&rig, link, &q_target)?))?;
         }
-        p.add_regularization(Regularization::toward_zero(n, 1e-6))?;
-        p.add_joint_limit_penalty(JointLimitPenalty::from_rig(&rig, 1e-3))?;
+        p.add_term(Regularization::toward_zero(n, 1e-6))?;
+        p.add_term(JointLimitPenalty::from_rig(&rig, 1e-3))?;
         // Evaluate at the middle of the limits: off the soft limits' kinks, where central
         // differences are meaningful.
         let q = rig.mid_pose();

@@ -11,8 +11,9 @@ use nalgebra::{DMatrix, Isometry3, UnitQuaternion, Vector3};
 use crate::error::{Error, Result, check_all_finite};
 use crate::rig::{Actuation, JointKind, LinkId, Rig};
 
-/// Caller-owned storage for the world frames of a rig's links.
-#[derive(Debug, Clone)]
+/// Caller-owned storage for the world frames of a rig's links. The default holds no frames (for
+/// no rig yet).
+#[derive(Debug, Clone, Default)]
 pub struct Kinematics {
     frames: Vec<Isometry3<f64>>,
 }
@@ -76,6 +77,14 @@ impl Kinematics {
     /// All link frames, in the rig's link order.
     pub fn frames(&self) -> &[Isometry3<f64>] {
         &self.frames
+    }
+
+    /// All link frames, to overwrite: for a solver that moves one joint and updates the frames
+    /// that joint moves itself (CCD's O(1) substep, with the same products as
+    /// [`update_unchecked`](Self::update_unchecked)). The frames are those of a θ only if every
+    /// frame below a changed joint is updated.
+    pub fn frames_mut(&mut self) -> &mut [Isometry3<f64>] {
+        &mut self.frames
     }
 
     /// Calls `f(dof, linear, angular)` for every joint on the path from the root to `link` that

@@ -10,8 +10,11 @@
 //!
 //! Data flows one way: a [`Rig`] (immutable) → a [`Problem`] (a stateless stack of residual
 //! blocks over the rig, plus [`Bounds`]) → a [`Solver`] (owns its scratch) → a [`SolveReport`].
-//! This crate has no solver in it; `kinetik-ccd`, `kinetik-gauss-newton` and `kinetik-lm`
-//! implement [`Solver`]. It depends only on nalgebra and thiserror, and is usable alone.
+//! This crate has no solver in it: it defines the problem, the [`Solver`] trait, the one
+//! iteration loop every native solver runs on ([`driver`]) and the one restart path
+//! ([`Restarting`]). `kinetik-ccd`, and `kinetik-gauss-newton` and `kinetik-lm` over
+//! `kinetik-lsq`, implement the solvers. It depends only on nalgebra and thiserror, and is
+//! usable alone.
 //!
 //! ```
 //! use kinetik_core::{rigs, Goal, Problem, Regularization};
@@ -21,7 +24,7 @@
 //! let tip = rig.link_id(rigs::TIP)?;
 //! let mut problem = Problem::new(rig);
 //! problem.add_goal(Goal::position(tip, Point3::new(1.2, 0.5, 0.0)))?;
-//! problem.add_regularization(Regularization::toward_zero(2, 1e-6))?; // eq. 22
+//! problem.add_term(Regularization::toward_zero(2, 1e-6))?; // eq. 22
 //!
 //! let mut ws = problem.workspace(); // allocate once
 //! let f = problem.evaluate(&[0.3, 0.4], &mut ws, true)?; // r, J and f = ‖r‖², no allocation
@@ -31,29 +34,32 @@
 //! ```
 
 pub mod check;
+pub mod driver;
 mod error;
 pub mod kinematics;
-pub mod linalg;
 mod location;
-pub mod normal;
+mod options;
 mod problem;
+mod report;
+mod restarts;
 mod rig;
 pub mod rigs;
 pub mod sampling;
 pub mod so3;
 mod solver;
-mod terms;
+pub mod terms;
 pub mod tracker;
 
+pub use driver::StopRule;
 pub use error::{Error, Result};
 pub use kinematics::Kinematics;
 pub use location::At;
-pub use problem::{Block, Bounds, GoalId, Problem, RowStructure, TermId, Workspace};
+pub use options::{GoalTolerance, SolverOptions, nonneg, positive};
+pub use problem::{Bounds, GoalId, Problem, RowStructure, TermId, Workspace};
+pub use report::{IterationRecord, SolveReport, Termination};
+pub use restarts::{RestartOptions, Restarting, Stagnation, StagnationRule};
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
-pub use solver::{
-    GoalTolerance, IterationRecord, RestartOptions, Restarting, SolveReport, Solver, SolverOptions, Stagnation,
-    StagnationRule, StopRule, Termination, initial_point, solve_with_restarts,
-};
+pub use solver::{Abandon, Attempt, Solver, initial_point};
 pub use terms::{
     Constraint, ConstraintPenalty, EvalContext, GaussianPrior, Goal, GoalError, GoalKind, JointLimitPenalty,
     OneSidedPenalty, PosePrior, Regularization, Side, Term,

@@ -12,10 +12,7 @@ use nalgebra::{DMatrix, DVector, Isometry3};
 use crate::error::{Error, Result};
 use crate::kinematics::{Kinematics, check_q};
 use crate::rig::Rig;
-use crate::terms::{
-    ConstraintPenalty, EvalContext, GaussianPrior, Goal, GoalError, JointLimitPenalty, OneSidedPenalty, PosePrior,
-    Regularization, Term,
-};
+use crate::terms::{EvalContext, Goal, GoalError, Regularization, Term};
 
 /// Id of a goal in a [`Problem`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -33,46 +30,23 @@ impl GoalId {
     }
 }
 
-/// Id of a non-goal block in a [`Problem`].
+/// Id of a block (a term added by [`Problem::add_term`]) in a [`Problem`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct TermId(usize);
 
-/// One residual block of a problem.
-#[derive(Debug)]
-#[non_exhaustive]
-pub enum Block {
-    /// An end-effector goal (eqs. 17, 20–21).
-    Goal(Goal),
-    /// ε‖θ − θ_ref‖² (eqs. 22–23).
-    Regularization(Regularization),
-    /// Bias towards reference poses.
-    PosePrior(PosePrior),
-    /// A Gaussian prior over poses.
-    GaussianPrior(GaussianPrior),
-    /// Soft joint limits (eq. 25).
-    JointLimitPenalty(JointLimitPenalty),
-    /// One-sided penalty (eqs. 18–19).
-    OneSided(OneSidedPenalty),
-    /// A user constraint's penalty (eq. 25).
-    Constraint(ConstraintPenalty),
-    /// Any other user term.
-    Custom(Box<dyn Term>),
+impl TermId {
+    /// Position of this block among the problem's blocks, in residual order.
+    pub fn index(self) -> usize {
+        self.0
+    }
 }
 
-impl Block {
-    /// The block as a [`Term`].
-    pub fn term(&self) -> &dyn Term {
-        match self {
-            Block::Goal(t) => t,
-            Block::Regularization(t) => t,
-            Block::PosePrior(t) => t,
-            Block::GaussianPrior(t) => t,
-            Block::JointLimitPenalty(t) => t,
-            Block::OneSided(t) => t,
-            Block::Constraint(t) => t,
-            Block::Custom(t) => t.as_ref(),
-        }
-    }
+/// One residual block: a goal (kept apart, so solvers and reports read goals without a
+/// downcast) or any other term.
+#[derive(Debug)]
+enum Block {
+    Goal(usize),
+    Term(Box<dyn Term>),
 }
 
 /// Hard box constraints `lower ≤ θ ≤ upper` (eq. 24). Infinite ends are unbounded.
@@ -109,7 +83,7 @@ impl Bounds {
 
     /// How far `x` is outside `[lower, upper]`, and the derivative of that distance:
     /// `(lower − x, −1)` below, `(x − upper, 1)` above, `(0, 0)` inside. The residual of a soft
-    /// limit (eq. 25 with C = (θ − l, u − θ)), shared by [`JointLimitPenalty`] and the backends
+    /// limit (eq. 25 with C = (θ − l, u − θ)), shared by [`JointLimitPenalty`](crate::JointLimitPenalty) and the backends
     /// that have no bounds of their own.
     #[inline]
     pub fn violation(x: f64, lower: f64, upper: f64) -> (f64, f64) {
@@ -137,9 +111,9 @@ impl Bounds {
     }
 }
 
-/// Where the rows of `J` are structurally diagonal: the blocks of the θ-only built-in terms
-/// ([`Regularization`], [`PosePrior`], [`JointLimitPenalty`]) have n rows, row i depending on
-/// θᵢ alone. Solvers use it to form `JᵀJ` and `Jᵀr` from the other ("dense") rows plus a
+/// Where the rows of `J` are structurally diagonal: the blocks whose terms say so
+/// ([`Term::diagonal`]: regularisation, the nearest-pose prior, soft limits) have n rows, row i
+/// depending on θᵢ alone. Solvers use it to form `JᵀJ` and `Jᵀr` from the other ("dense") rows plus a
 /// diagonal, instead of n-long dot products over mostly zero rows (the Panda with eq. 23's
 /// regulariser: 6 dense rows of 13). `J` itself is always stored in full.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
@@ -193,24 +167,6 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// A workspace with `m` residual rows for `rig`, for unit tests of the solver algebra.
-    #[cfg(test)]
-    pub(crate) fn for_test(rig: &Rig, m: usize) -> Self {
-        Workspace {
-            kinematics: Kinematics::new(rig),
-            residual: DVector::zeros(m),
-            jacobian: DMatrix::zeros(m, rig.dof()),
-            structure: RowStructure::dense(m),
-        }
-    }
-
-    /// Fills r and J with values from `next`, for unit tests.
-    #[cfg(test)]
-    pub(crate) fn fill_for_test(&mut self, mut next: impl FnMut() -> f64) {
-        self.residual.iter_mut().for_each(|x| *x = next());
-        self.jacobian.iter_mut().for_each(|x| *x = next());
-    }
-
     /// The residual vector of the last evaluation.
     pub fn residual(&self) -> &DVector<f64> {
         &self.residual
@@ -238,6 +194,7 @@ pub struct Problem {
     rig: Arc<Rig>,
     blocks: Vec<Block>,
     offsets: Vec<usize>,
+    goals: Vec<Goal>,
     goal_blocks: Vec<usize>,
     rows: usize,
     bounds: Bounds,
@@ -253,6 +210,7 @@ impl Problem {
             rig,
             blocks: Vec::new(),
             offsets: Vec::new(),
+            goals: Vec::new(),
             goal_blocks: Vec::new(),
             rows: 0,
             bounds,
@@ -280,9 +238,46 @@ impl Problem {
         self.rows
     }
 
-    /// The blocks, in residual order.
-    pub fn blocks(&self) -> &[Block] {
-        &self.blocks
+    /// Number of blocks (goals and other terms).
+    pub fn block_count(&self) -> usize {
+        self.blocks.len()
+    }
+
+    /// The term of block `index` (in residual order), goals included.
+    pub fn term(&self, index: usize) -> Option<&dyn Term> {
+        self.blocks.get(index).map(|b| self.block_term(b))
+    }
+
+    /// Every block's term, in residual order.
+    pub fn terms(&self) -> impl ExactSizeIterator<Item = &dyn Term> + '_ {
+        self.blocks.iter().map(|b| self.block_term(b))
+    }
+
+    /// The goal that block `index` is, if it is one.
+    pub fn goal_of_block(&self, index: usize) -> Option<GoalId> {
+        match self.blocks.get(index) {
+            Some(Block::Goal(g)) => Some(GoalId(*g)),
+            _ => None,
+        }
+    }
+
+    /// Block `id`'s term as its concrete type `T` (to move a reference or a target between
+    /// solves), or [`Error::UnknownTerm`] if it is not a `T`.
+    pub fn term_mut<T: Term>(&mut self, id: TermId) -> Result<&mut T> {
+        let t: Option<&mut dyn Term> = match self.blocks.get_mut(id.0) {
+            Some(Block::Term(t)) => Some(t.as_mut()),
+            Some(Block::Goal(g)) => Some(&mut self.goals[*g]),
+            None => None,
+        };
+        t.and_then(|t| (t as &mut dyn std::any::Any).downcast_mut::<T>()).ok_or(Error::UnknownTerm(id.0))
+    }
+
+    #[inline]
+    fn block_term<'a>(&'a self, b: &'a Block) -> &'a dyn Term {
+        match b {
+            Block::Goal(g) => &self.goals[*g],
+            Block::Term(t) => t.as_ref(),
+        }
     }
 
     /// The first residual row of each block.
@@ -309,102 +304,81 @@ impl Problem {
         Ok(())
     }
 
-    /// Removes every hard bound (soft limits can then take over, see [`JointLimitPenalty`]).
+    /// Removes every hard bound (soft limits can then take over, see [`JointLimitPenalty`](crate::JointLimitPenalty)).
     pub fn clear_bounds(&mut self) {
         self.bounds.lower.fill(f64::NEG_INFINITY);
         self.bounds.upper.fill(f64::INFINITY);
     }
 
-    fn push(&mut self, block: Block) -> Result<usize> {
-        block.term().validate(&self.rig)?;
+    /// Validates a term and appends its rows to the layout.
+    fn push_rows(&mut self, term: &dyn Term) -> Result<()> {
+        term.validate(&self.rig)?;
+        let dim = term.dim();
+        let diagonal = term.diagonal() && dim > 0;
+        if diagonal && dim != self.dof() {
+            return Err(Error::WrongLength {
+                what: format!("rows of the diagonal term `{}`", term.label()),
+                expected: self.dof(),
+                got: dim,
+            });
+        }
         self.offsets.push(self.rows);
-        let dim = block.term().dim();
-        // Validated above: these blocks have n rows, row i on θᵢ alone.
-        let diagonal =
-            matches!(block, Block::Regularization(_) | Block::PosePrior(_) | Block::JointLimitPenalty(_)) && dim > 0;
         self.structure.push(dim, diagonal);
         self.rows += dim;
-        self.blocks.push(block);
-        Ok(self.blocks.len() - 1)
+        Ok(())
     }
 
     /// Adds a goal. Errors: unknown link, non-finite target, negative weights.
     pub fn add_goal(&mut self, goal: Goal) -> Result<GoalId> {
-        let b = self.push(Block::Goal(goal))?;
-        self.goal_blocks.push(b);
-        Ok(GoalId(self.goal_blocks.len() - 1))
+        self.push_rows(&goal)?;
+        self.goal_blocks.push(self.blocks.len());
+        self.blocks.push(Block::Goal(self.goals.len()));
+        self.goals.push(goal);
+        Ok(GoalId(self.goals.len() - 1))
     }
 
     /// Number of goals.
     pub fn goal_count(&self) -> usize {
-        self.goal_blocks.len()
+        self.goals.len()
     }
 
     /// The goal with the given id.
     pub fn goal(&self, id: GoalId) -> Result<&Goal> {
-        match self.goal_blocks.get(id.0).map(|&b| &self.blocks[b]) {
-            Some(Block::Goal(g)) => Ok(g),
-            _ => Err(Error::UnknownTerm(id.0)),
-        }
+        self.goals.get(id.0).ok_or(Error::UnknownTerm(id.0))
     }
 
     /// The goals, in the order they were added.
-    pub fn goals(&self) -> impl Iterator<Item = &Goal> + '_ {
-        self.goal_blocks.iter().filter_map(|&b| match &self.blocks[b] {
-            Block::Goal(g) => Some(g),
-            _ => None,
-        })
+    pub fn goals(&self) -> &[Goal] {
+        &self.goals
     }
 
     /// Moves a goal's target (every frame, in interactive use) without rebuilding the problem.
     pub fn set_goal_target(&mut self, id: GoalId, target: Isometry3<f64>) -> Result<()> {
-        match self.goal_blocks.get(id.0).map(|&b| &mut self.blocks[b]) {
-            Some(Block::Goal(g)) => g.set_target(target),
-            _ => Err(Error::UnknownTerm(id.0)),
-        }
+        self.goals.get_mut(id.0).ok_or(Error::UnknownTerm(id.0))?.set_target(target)
     }
 
-    /// Adds ε‖θ − θ_ref‖² (eq. 22 or 23).
-    pub fn add_regularization(&mut self, r: Regularization) -> Result<TermId> {
-        self.push(Block::Regularization(r)).map(TermId)
+    /// Adds any term: a regulariser, a prior, a penalty, a user [`Term`]. A [`Goal`] added here
+    /// becomes a goal, as by [`add_goal`](Self::add_goal). Errors: the term's own validation
+    /// against the rig, and a [diagonal](Term::diagonal) term without n rows.
+    pub fn add_term<T: Term>(&mut self, term: T) -> Result<TermId> {
+        self.add_boxed_term(Box::new(term))
+    }
+
+    /// [`add_term`](Self::add_term) for a term already boxed.
+    pub fn add_boxed_term(&mut self, term: Box<dyn Term>) -> Result<TermId> {
+        if let Some(goal) = (term.as_ref() as &dyn std::any::Any).downcast_ref::<Goal>() {
+            let b = self.blocks.len();
+            self.add_goal(goal.clone())?;
+            return Ok(TermId(b));
+        }
+        self.push_rows(term.as_ref())?;
+        self.blocks.push(Block::Term(term));
+        Ok(TermId(self.blocks.len() - 1))
     }
 
     /// Moves θ_ref of a regularisation block (eq. 23's θ_old, updated every frame).
     pub fn set_regularization_reference(&mut self, id: TermId, q: &[f64]) -> Result<()> {
-        match self.blocks.get_mut(id.0) {
-            Some(Block::Regularization(r)) => r.set_reference(q),
-            _ => Err(Error::UnknownTerm(id.0)),
-        }
-    }
-
-    /// Adds a pose prior.
-    pub fn add_pose_prior(&mut self, p: PosePrior) -> Result<TermId> {
-        self.push(Block::PosePrior(p)).map(TermId)
-    }
-
-    /// Adds a Gaussian pose prior.
-    pub fn add_gaussian_prior(&mut self, p: GaussianPrior) -> Result<TermId> {
-        self.push(Block::GaussianPrior(p)).map(TermId)
-    }
-
-    /// Adds soft joint limits (eq. 25).
-    pub fn add_joint_limit_penalty(&mut self, p: JointLimitPenalty) -> Result<TermId> {
-        self.push(Block::JointLimitPenalty(p)).map(TermId)
-    }
-
-    /// Adds a one-sided penalty (eqs. 18–19).
-    pub fn add_one_sided_penalty(&mut self, p: OneSidedPenalty) -> Result<TermId> {
-        self.push(Block::OneSided(p)).map(TermId)
-    }
-
-    /// Adds the penalty of a user constraint C(θ) ≥ 0 (eq. 25).
-    pub fn add_constraint_penalty(&mut self, p: ConstraintPenalty) -> Result<TermId> {
-        self.push(Block::Constraint(p)).map(TermId)
-    }
-
-    /// Adds any user term.
-    pub fn add_term(&mut self, t: Box<dyn Term>) -> Result<TermId> {
-        self.push(Block::Custom(t)).map(TermId)
+        self.term_mut::<Regularization>(id)?.set_reference(q)
     }
 
     /// Buffers sized for this problem. Create once, reuse for every evaluation.
@@ -470,7 +444,7 @@ impl Problem {
             jacobian.as_mut_slice().fill(0.0); // a memset (DMatrix::fill walks elements)
         }
         for (block, &off) in self.blocks.iter().zip(&self.offsets) {
-            let t = block.term();
+            let t = self.block_term(block);
             let dim = t.dim();
             let r = &mut residual.as_mut_slice()[off..off + dim];
             if with_jacobian {
@@ -511,13 +485,13 @@ impl Problem {
     /// Whether every goal is within `position` m and `rotation` rad, from frames already computed
     /// (no allocation).
     pub fn goals_within(&self, k: &Kinematics, position: f64, rotation: f64) -> bool {
-        self.goals().all(|g| g.is_within(&(k.frame(g.link()) * g.tool()), position, rotation))
+        self.goals.iter().all(|g| g.is_within(&(k.frame(g.link()) * g.tool()), position, rotation))
     }
 
     /// Like [`goal_errors`](Self::goal_errors), from frames already computed for θ.
     pub fn goal_errors_from_frames(&self, k: &Kinematics, out: &mut Vec<GoalError>) {
         out.clear();
-        for g in self.goals() {
+        for g in &self.goals {
             out.push(g.error_of(&(k.frame(g.link()) * g.tool())));
         }
     }

@@ -13,7 +13,8 @@ use nalgebra::Isometry3;
 
 use crate::error::Result;
 use crate::problem::{GoalId, Problem, TermId};
-use crate::solver::{SolveReport, Solver};
+use crate::report::SolveReport;
+use crate::solver::Solver;
 use crate::terms::Regularization;
 
 /// Frame-to-frame solving: see the [module docs](crate::tracker).
@@ -34,7 +35,7 @@ impl<S: Solver> Tracker<S> {
         let mut q = Vec::new();
         crate::solver::initial_point(&problem, q0, &mut q)?;
         let smoothing = if smoothing > 0.0 {
-            Some(problem.add_regularization(Regularization::toward(q.clone(), smoothing))?)
+            Some(problem.add_term(Regularization::toward(q.clone(), smoothing))?)
         } else {
             crate::error::check_weight(|| "tracker smoothing".into(), smoothing)?;
             None

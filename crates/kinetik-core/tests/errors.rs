@@ -74,28 +74,19 @@ fn problems_reject_bad_terms_and_bad_theta() {
     assert!(matches!(e, Error::NegativeWeight { .. }), "{e}");
     let e = p.add_goal(Goal::position(tip, Point3::origin()).with_position_weights(Vector3::new(1.0, -2.0, 1.0)));
     assert!(matches!(e, Err(Error::NegativeWeight { .. })));
-    assert!(matches!(p.add_regularization(Regularization::toward_zero(3, 1.0)), Err(Error::WrongLength { .. })));
-    assert!(matches!(p.add_regularization(Regularization::toward_zero(2, -1.0)), Err(Error::NegativeWeight { .. })));
-    assert!(matches!(
-        p.add_regularization(Regularization::toward(vec![0.0, f64::NAN], 1.0)),
-        Err(Error::NonFinite { .. })
-    ));
+    assert!(matches!(p.add_term(Regularization::toward_zero(3, 1.0)), Err(Error::WrongLength { .. })));
+    assert!(matches!(p.add_term(Regularization::toward_zero(2, -1.0)), Err(Error::NegativeWeight { .. })));
+    assert!(matches!(p.add_term(Regularization::toward(vec![0.0, f64::NAN], 1.0)), Err(Error::NonFinite { .. })));
     for mu in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(p.add_term(OneSidedPenalty::new(1, Side::AtLeast, 0.0, mu)), Err(Error::InvalidMu { .. })));
         assert!(matches!(
-            p.add_one_sided_penalty(OneSidedPenalty::new(1, Side::AtLeast, 0.0, mu)),
-            Err(Error::InvalidMu { .. })
-        ));
-        assert!(matches!(
-            p.add_joint_limit_penalty(JointLimitPenalty::new(vec![0.0; 2], vec![1.0; 2], mu)),
+            p.add_term(JointLimitPenalty::new(vec![0.0; 2], vec![1.0; 2], mu)),
             Err(Error::InvalidMu { .. })
         ));
     }
+    assert!(matches!(p.add_term(OneSidedPenalty::new(7, Side::AtLeast, 0.0, 1.0)), Err(Error::IdOutOfRange { .. })));
     assert!(matches!(
-        p.add_one_sided_penalty(OneSidedPenalty::new(7, Side::AtLeast, 0.0, 1.0)),
-        Err(Error::IdOutOfRange { .. })
-    ));
-    assert!(matches!(
-        p.add_joint_limit_penalty(JointLimitPenalty::new(vec![2.0; 2], vec![1.0; 2], 1.0)),
+        p.add_term(JointLimitPenalty::new(vec![2.0; 2], vec![1.0; 2], 1.0)),
         Err(Error::InvalidLimits { .. })
     ));
     // A rejected term leaves the problem as it was.

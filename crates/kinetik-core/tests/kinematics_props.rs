@@ -3,13 +3,11 @@
 //! Reference values: central differences of FK (for Jacobians) and an independent split of the
 //! chain into two rigs (for composition).
 
-mod common;
-
-use common::{build_rig, joint_descs, rig_and_q};
 use kinetik_core::check::check_link_jacobian;
 use kinetik_core::kinematics::link_pose;
 use kinetik_core::nalgebra::Vector3;
 use kinetik_core::{Kinematics, LinkId};
+use kinetik_testkit::strategies::{build_rig, joint_descs, rig_and_q};
 use proptest::prelude::*;
 
 proptest! {
@@ -49,8 +47,8 @@ proptest! {
         // Mimic joints would couple the halves; make them revolute for this test.
         let descs: Vec<_> = descs.into_iter().map(|mut d| { if d.1 == 3 { d.1 = 0; } d }).collect();
         let m = split % (descs.len() + 1);
-        let full = build_rig(&descs, false);
-        let first = build_rig(&descs[..m.max(1)], false);
+        let full = build_rig(&descs, false, true);
+        let first = build_rig(&descs[..m.max(1)], false, true);
         let (first, m) = if m == 0 { (None, 0) } else { (Some(first), m) };
         let dof_first = first.as_ref().map_or(0, |r| r.dof());
         let qf = &q[..full.dof()];
@@ -61,7 +59,7 @@ proptest! {
             None => kinetik_core::nalgebra::Isometry3::identity(),
         };
         let t_second = if m < descs.len() {
-            let second = build_rig(&descs[m..], false);
+            let second = build_rig(&descs[m..], false, true);
             link_pose(&second, LinkId::new(second.link_count() - 1), &qf[dof_first..]).unwrap()
         } else {
             kinetik_core::nalgebra::Isometry3::identity()

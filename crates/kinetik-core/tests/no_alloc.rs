@@ -24,10 +24,10 @@ fn fk_jacobian_and_residuals_allocate_nothing_after_setup() {
         let mut p = Problem::new(rig.clone());
         let id = p.add_goal(Goal::pose(tip, Isometry3::translation(0.3, 0.1, 0.5))).unwrap();
         p.add_goal(Goal::position(rig.link_ids().nth(3).unwrap(), Point3::new(0.1, 0.0, 0.2))).unwrap();
-        let reg = p.add_regularization(Regularization::toward_zero(n, 1e-3)).unwrap();
-        p.add_pose_prior(PosePrior::nearest(vec![vec![0.1; n], vec![-0.1; n]], 1e-3)).unwrap();
-        p.add_joint_limit_penalty(JointLimitPenalty::from_rig(&rig, 1e-2)).unwrap();
-        p.add_one_sided_penalty(OneSidedPenalty::new(0, Side::AtLeast, 0.0, 1e-3)).unwrap();
+        let reg = p.add_term(Regularization::toward_zero(n, 1e-3)).unwrap();
+        p.add_term(PosePrior::nearest(vec![vec![0.1; n], vec![-0.1; n]], 1e-3)).unwrap();
+        p.add_term(JointLimitPenalty::from_rig(&rig, 1e-2)).unwrap();
+        p.add_term(OneSidedPenalty::new(0, Side::AtLeast, 0.0, 1e-3)).unwrap();
         let mut ws = p.workspace();
         let mut k = Kinematics::new(&rig);
         let mut j6 = DMatrix::zeros(6, n);

@@ -410,7 +410,7 @@ proptest! {
         let weight_ok = |w: &f64| w.is_finite() && *w >= 0.0;
 
         let mut p = Problem::new(rig.clone());
-        let r = no_panic("add_regularization(new)", || p.add_regularization(Regularization::new(weights.clone(), reference.clone())));
+        let r = no_panic("add_term(new)", || p.add_term(Regularization::new(weights.clone(), reference.clone())));
         let valid = weights.len() == n && reference.len() == n && weights.iter().all(weight_ok) && finite(&reference);
         assert_eq!(r.is_ok(), valid, "Regularization::new({:?}, {:?}): {:?}", weights, reference, r);
         if let Ok(id) = r {
@@ -422,13 +422,13 @@ proptest! {
         }
 
         let mut p = Problem::new(rig.clone());
-        let r = no_panic("toward_zero", || p.add_regularization(Regularization::toward_zero(len, eps)));
+        let r = no_panic("toward_zero", || p.add_term(Regularization::toward_zero(len, eps)));
         assert_eq!(r.is_ok(), len == n && weight_ok(&eps), "toward_zero({len}, {eps}): {:?}", r);
-        let r = no_panic("toward", || p.add_regularization(Regularization::toward(reference.clone(), eps)));
+        let r = no_panic("toward", || p.add_term(Regularization::toward(reference.clone(), eps)));
         assert_eq!(r.is_ok(), reference.len() == n && finite(&reference) && weight_ok(&eps), "{:?}", r);
 
         let mut p = Problem::new(rig.clone());
-        let r = no_panic("add_pose_prior", || p.add_pose_prior(PosePrior::nearest(poses.clone(), eps)));
+        let r = no_panic("add_pose_prior", || p.add_term(PosePrior::nearest(poses.clone(), eps)));
         let valid = !poses.is_empty() && poses.iter().all(|q| q.len() == n && finite(q)) && weight_ok(&eps);
         assert_eq!(r.is_ok(), valid, "PosePrior::nearest({:?}, {eps}): {:?}", poses, r);
         if let Ok(id) = r {
@@ -438,7 +438,7 @@ proptest! {
             // A pose prior's id is not a regularisation's.
             assert!(p.set_regularization_reference(id, &vec![0.0; n]).is_err());
         }
-        let r = no_panic("PosePrior::with_weights", || p.add_pose_prior(PosePrior::with_weights(poses.clone(), weights.clone())));
+        let r = no_panic("PosePrior::with_weights", || p.add_term(PosePrior::with_weights(poses.clone(), weights.clone())));
         let valid = !poses.is_empty() && poses.iter().all(|q| q.len() == n && finite(q)) && weights.len() == n && weights.iter().all(weight_ok);
         assert_eq!(r.is_ok(), valid, "{:?}", r);
     }
@@ -475,17 +475,17 @@ proptest! {
             let k = prior.mean().len();
             if k == 0 { continue; }
             let mut p = Problem::new(chain(k));
-            let id = no_panic("add_gaussian_prior", || p.add_gaussian_prior(prior));
+            let id = no_panic("add_gaussian_prior", || p.add_term(prior));
             assert!(id.is_ok(), "{what}: {:?}", id);
             // A prior that was accepted is finite at its own mean (where its residual is 0).
             let mut ws = p.workspace();
-            let q: Vec<f64> = p.blocks().iter().find_map(|b| match b { kinetik_core::Block::GaussianPrior(g) => Some(g.mean().to_vec()), _ => None }).unwrap();
+            let q: Vec<f64> = p.term_mut::<kinetik_core::GaussianPrior>(id.unwrap()).unwrap().mean().to_vec();
             let f = p.evaluate(&q, &mut ws, true).unwrap();
             assert!(f.is_finite() && ws.jacobian().iter().all(|v| v.is_finite()), "{what}: accepted (mean {:?}, cov {:?}, w {w}, samples {:?}, ridge {ridge}) but evaluates to {f}, J {}", mean, cov, samples, ws.jacobian());
         }
         let mut p = Problem::new(chain(2));
         if let Ok(prior) = GaussianPrior::new(mean.clone(), &cov, w) {
-            assert_eq!(no_panic("add_gaussian_prior", || p.add_gaussian_prior(prior)).is_ok(), mean.len() == 2);
+            assert_eq!(no_panic("add_gaussian_prior", || p.add_term(prior)).is_ok(), mean.len() == 2);
         }
     }
 
@@ -506,14 +506,14 @@ proptest! {
         let mu_ok = mu.is_finite() && mu > 0.0;
         let side = if at_least { Side::AtLeast } else { Side::AtMost };
         let mut p = Problem::new(rig.clone());
-        let r = no_panic("add_one_sided_penalty", || p.add_one_sided_penalty(OneSidedPenalty::new(dof, side, bound, mu)));
+        let r = no_panic("add_one_sided_penalty", || p.add_term(OneSidedPenalty::new(dof, side, bound, mu)));
         assert_eq!(r.is_ok(), mu_ok && bound.is_finite() && dof < n, "OneSidedPenalty({dof}, {bound}, {mu}): {:?}", r);
         if r.is_ok() && moderate(bound) && moderate_mu(mu) {
             assert_evaluates_finite(&p, "one-sided penalty");
         }
 
         let mut p = Problem::new(rig.clone());
-        let r = no_panic("add_joint_limit_penalty", || p.add_joint_limit_penalty(JointLimitPenalty::new(lower.clone(), upper.clone(), mu)));
+        let r = no_panic("add_joint_limit_penalty", || p.add_term(JointLimitPenalty::new(lower.clone(), upper.clone(), mu)));
         let pairs_ok = lower.len() == n && upper.len() == n && lower.iter().zip(&upper).all(|(l, u)| is_valid_limits(*l, *u));
         if r.is_ok() != (mu_ok && pairs_ok) {
             // Infinite empty intervals are accepted today: see `infinite_empty_limits_are_rejected`.
@@ -522,12 +522,12 @@ proptest! {
         } else if r.is_ok() && moderate_mu(mu) && lower.iter().chain(&upper).all(|v| v.is_infinite() || moderate(*v)) {
             assert_evaluates_finite(&p, "joint limit penalty");
         }
-        let r = no_panic("JointLimitPenalty::from_rig", || p.add_joint_limit_penalty(JointLimitPenalty::from_rig(&rig, mu)));
+        let r = no_panic("JointLimitPenalty::from_rig", || p.add_term(JointLimitPenalty::from_rig(&rig, mu)));
         assert_eq!(r.is_ok(), mu_ok);
 
         let mut p = Problem::new(rig.clone());
         let c = UserConstraint { dim: cdim, value: cvalue };
-        let r = no_panic("add_constraint_penalty", || p.add_constraint_penalty(ConstraintPenalty::new(Box::new(c), mu)));
+        let r = no_panic("add_constraint_penalty", || p.add_term(ConstraintPenalty::new(Box::new(c), mu)));
         assert_eq!(r.is_ok(), mu_ok, "{:?}", r);
         if r.is_ok() && moderate(cvalue) && moderate_mu(mu) {
             assert_evaluates_finite(&p, "constraint penalty");
@@ -641,7 +641,8 @@ proptest! {
         let r = no_panic("RestartOptions::validate", || ro.validate());
         assert_eq!(r.is_ok(), valid, "{:?}: {:?}", ro, r);
         // The stagnation detector built from any options (valid or not) never panics.
-        let mut s = kinetik_core::Stagnation::new(&ro, kinetik_core::StagnationRule::LM, true);
+        let rule = ro.stagnation.unwrap_or(kinetik_core::StagnationRule::OFF);
+        let mut s = kinetik_core::Stagnation::new(rule, ro.position_tolerance * ro.position_tolerance);
         for c in tols { let _ = no_panic("Stagnation::push", || s.push(c)); }
     }
 }
@@ -667,10 +668,7 @@ fn infinite_empty_limits_are_rejected() {
         let mut p = Problem::new(chain(1));
         assert!(p.set_bounds(0, l, u).is_err(), "set_bounds accepted [{l}, {u}]");
         let mut p = Problem::new(chain(1));
-        assert!(
-            p.add_joint_limit_penalty(JointLimitPenalty::new(vec![l], vec![u], 1.0)).is_err(),
-            "penalty accepted [{l}, {u}]"
-        );
+        assert!(p.add_term(JointLimitPenalty::new(vec![l], vec![u], 1.0)).is_err(), "penalty accepted [{l}, {u}]");
     }
 }
 

@@ -2,9 +2,6 @@
 //! orientation goals also within 1e-3 rad of a rotation of π. And each block's cost against the
 //! formula of the notes that defines it, computed here by hand.
 
-mod common;
-
-use common::rig_and_q;
 use kinetik_core::check::check_problem_jacobian;
 use kinetik_core::kinematics::link_pose;
 use kinetik_core::nalgebra::{DMatrixViewMut, Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -12,6 +9,7 @@ use kinetik_core::{
     Constraint, ConstraintPenalty, EvalContext, Goal, JointLimitPenalty, LinkId, OneSidedPenalty, PosePrior, Problem,
     Regularization, Side,
 };
+use kinetik_testkit::strategies::rig_and_q;
 use proptest::prelude::*;
 
 /// C(θ) = (1 − ‖p(θ)‖², θ₀ θ₁ − 0.1): a link's origin inside the unit ball and a product of two
@@ -75,13 +73,13 @@ proptest! {
         p.add_goal(Goal::pose(tip, target_pose)).unwrap();
         p.add_goal(Goal::position(mid, Point3::from(Vector3::from(target))).with_tool(tool).with_position_weights(Vector3::from(weights))).unwrap();
         p.add_goal(Goal::orientation(tip, target_rot).with_rotation_weights(Vector3::from(weights)).with_weight(2.0)).unwrap();
-        p.add_regularization(Regularization::toward_zero(n, 1e-2)).unwrap();
-        p.add_regularization(Regularization::toward(vec![0.5; n], 0.3)).unwrap();
-        p.add_pose_prior(PosePrior::nearest(vec![vec![1.0; n], vec![-1.0; n]], 0.2)).unwrap();
-        p.add_joint_limit_penalty(JointLimitPenalty::new(vec![-0.5; n], vec![0.7; n], 1e-2)).unwrap();
-        p.add_one_sided_penalty(OneSidedPenalty::new(0, Side::AtLeast, 0.0, 1e-3)).unwrap();
-        p.add_one_sided_penalty(OneSidedPenalty::new(n - 1, Side::AtMost, 0.2, 1e-3)).unwrap();
-        p.add_constraint_penalty(ConstraintPenalty::new(Box::new(BallAndProduct { link: mid }), 1e-2)).unwrap();
+        p.add_term(Regularization::toward_zero(n, 1e-2)).unwrap();
+        p.add_term(Regularization::toward(vec![0.5; n], 0.3)).unwrap();
+        p.add_term(PosePrior::nearest(vec![vec![1.0; n], vec![-1.0; n]], 0.2)).unwrap();
+        p.add_term(JointLimitPenalty::new(vec![-0.5; n], vec![0.7; n], 1e-2)).unwrap();
+        p.add_term(OneSidedPenalty::new(0, Side::AtLeast, 0.0, 1e-3)).unwrap();
+        p.add_term(OneSidedPenalty::new(n - 1, Side::AtMost, 0.2, 1e-3)).unwrap();
+        p.add_term(ConstraintPenalty::new(Box::new(BallAndProduct { link: mid }), 1e-2)).unwrap();
 
         // Penalties and the nearest-pose prior are piecewise smooth: keep central differences off
         // their switching points (where the check would compare one-sided slopes).
@@ -116,35 +114,35 @@ fn block_costs_match_the_notes_formulas() {
         // Eq. 22 with ε = 0.01.
         (
             Box::new(|p| {
-                p.add_regularization(Regularization::toward_zero(2, 0.01)).unwrap();
+                p.add_term(Regularization::toward_zero(2, 0.01)).unwrap();
             }),
             0.01 * (0.09 + 0.16),
         ),
         // Eq. 23 with θ_old = (0.1, 0.1), ε = 0.5.
         (
             Box::new(|p| {
-                p.add_regularization(Regularization::toward(vec![0.1, 0.1], 0.5)).unwrap();
+                p.add_term(Regularization::toward(vec![0.1, 0.1], 0.5)).unwrap();
             }),
             0.5 * (0.04 + 0.25),
         ),
         // Eq. 19: (1/ε)(φ⁻)², ε = 1e-3, φ = −0.4.
         (
             Box::new(|p| {
-                p.add_one_sided_penalty(OneSidedPenalty::new(1, Side::AtLeast, 0.0, 1e-3)).unwrap();
+                p.add_term(OneSidedPenalty::new(1, Side::AtLeast, 0.0, 1e-3)).unwrap();
             }),
             0.16 / 1e-3,
         ),
         // Eq. 25 with soft limits [−0.2, 0.2] on both, μ = 0.1: violations 0.1 and 0.2.
         (
             Box::new(|p| {
-                p.add_joint_limit_penalty(JointLimitPenalty::new(vec![-0.2; 2], vec![0.2; 2], 0.1)).unwrap();
+                p.add_term(JointLimitPenalty::new(vec![-0.2; 2], vec![0.2; 2], 0.1)).unwrap();
             }),
             (0.01 + 0.04) / 0.1,
         ),
         // Nearest of two poses, ε = 2: (0.3, −0.4) is nearer (0, 0) than (1, 1).
         (
             Box::new(|p| {
-                p.add_pose_prior(PosePrior::nearest(vec![vec![1.0, 1.0], vec![0.0, 0.0]], 2.0)).unwrap();
+                p.add_term(PosePrior::nearest(vec![vec![1.0, 1.0], vec![0.0, 0.0]], 2.0)).unwrap();
             }),
             2.0 * 0.25,
         ),
@@ -195,7 +193,7 @@ proptest! {
         let mean: Vec<f64> = (0..n).map(|i| seed[(i * 3 + 1) % 64]).collect();
         let row_major: Vec<f64> = (0..n * n).map(|k| sigma[(k / n, k % n)]).collect();
         let mut p = Problem::new(rig.clone());
-        p.add_gaussian_prior(GaussianPrior::new(mean.clone(), &row_major, w).unwrap()).unwrap();
+        p.add_term(GaussianPrior::new(mean.clone(), &row_major, w).unwrap()).unwrap();
         let mut ws = p.workspace();
         let f = p.cost(&q, &mut ws).unwrap();
         let d = DVector::from_iterator(n, q.iter().zip(&mean).map(|(a, b)| a - b));
@@ -221,7 +219,7 @@ fn gaussian_prior_rejects_bad_covariances_and_fits_samples() {
     assert_eq!(g.mean(), &[1.0, 1.0]);
     let rig = kinetik_core::rigs::two_limb(1.0, 1.0).unwrap();
     let mut p = Problem::new(rig);
-    p.add_gaussian_prior(g).unwrap();
+    p.add_term(g).unwrap();
     let mut ws = p.workspace();
     // At θ = (2, 1): (θ − μ)ᵀ Σ⁻¹ (θ − μ) = 1 / (4/3) = 0.75.
     assert!((p.cost(&[2.0, 1.0], &mut ws).unwrap() - 0.75).abs() < 1e-12);

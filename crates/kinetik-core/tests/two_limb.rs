@@ -106,7 +106,7 @@ fn phi_penalty_selects_the_positive_elbow_branch() {
     // Eq. 19 with ε = 1e-3: the φ < 0 branch now costs φ²/ε, the φ ≥ 0 branch still 0, and the
     // global minimiser over the grid has φ > 0.
     let mut p = problem(tx, ty);
-    p.add_one_sided_penalty(OneSidedPenalty::new(1, Side::AtLeast, 0.0, 1e-3)).unwrap();
+    p.add_term(OneSidedPenalty::new(1, Side::AtLeast, 0.0, 1e-3)).unwrap();
     let mut ws = p.workspace();
     assert!(p.cost(&up, &mut ws).unwrap() < 1e-24);
     assert!((p.cost(&down, &mut ws).unwrap() - phi * phi / 1e-3).abs() < 1e-9);

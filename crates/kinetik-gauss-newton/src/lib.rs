@@ -2,22 +2,19 @@
 //!
 //! Each iteration linearises the stacked residual, `‖r + J s‖²`, and solves the normal equations
 //! `(JᵀJ) s = −Jᵀr` over the parameters that are not held at a bound (the active set, see
-//! [`kinetik_core::normal`]) by a pivoted Cholesky factorisation, which is rank-revealing: at a
+//! [`kinetik_lsq::bounded`]) by a pivoted Cholesky factorisation, which is rank-revealing: at a
 //! singular pose (a stretched arm, coincident axes) it still returns an exact least-squares step
 //! instead of NaN. The step is projected onto the box and shortened by Armijo backtracking along
 //! the projected path until f decreases sufficiently, so θ never leaves the limits and f never
 //! increases.
 //!
-//! The backends behind the `argmin` feature ([`argmin_backend`]) put argmin's solvers on the same
-//! problem for comparison.
+//! The solver is [`GaussNewton`], the bounded least-squares iteration of `kinetik-lsq` with
+//! [`GaussNewtonOptions`] as its step rule. `kinetik-backends` puts argmin's solvers on the same
+//! problems for comparison.
 
-use std::time::Instant;
-
-use kinetik_core::normal::{LsqAttempt, LsqBuffers, LsqScratch, run_bounded_lsq};
-use kinetik_core::{Problem, RestartOptions, Result, SolveReport, Solver, SolverOptions};
-
-#[cfg(feature = "argmin")]
-pub mod argmin_backend;
+use kinetik_core::driver::Counted;
+use kinetik_core::{Result, SolverOptions, StagnationRule};
+use kinetik_lsq::{LeastSquares, LsqBuffers, StepRule};
 
 /// Options of [`GaussNewton`].
 #[derive(Debug, Clone, PartialEq)]
@@ -32,8 +29,6 @@ pub struct GaussNewtonOptions {
     pub max_backtracks: usize,
     /// Relative pivot tolerance of the rank-revealing solve. Default 1e-12.
     pub rank_tolerance: f64,
-    /// Random restarts (off by default).
-    pub restarts: RestartOptions,
 }
 
 impl Default for GaussNewtonOptions {
@@ -44,7 +39,6 @@ impl Default for GaussNewtonOptions {
             backtrack: 0.5,
             max_backtracks: 40,
             rank_tolerance: 1e-12,
-            restarts: RestartOptions::default(),
         }
     }
 }
@@ -53,7 +47,6 @@ impl GaussNewtonOptions {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         self.solver.validate()?;
-        self.restarts.validate()?;
         let bad = |name: &'static str| {
             Err(kinetik_core::Error::InvalidOption { name, reason: "must be strictly between 0 and 1".into() })
         };
@@ -70,91 +63,64 @@ impl GaussNewtonOptions {
     }
 }
 
-/// The native Gauss-Newton solver. Owns its scratch; reuse it across solves (no allocation
-/// after the first solve of a given problem shape).
-#[derive(Debug, Clone, Default)]
-pub struct GaussNewton {
-    /// Options, read at every solve.
-    pub options: GaussNewtonOptions,
-    scratch: Option<LsqScratch>,
-}
+/// The native Gauss-Newton solver: the bounded least-squares iteration with Gauss-Newton's
+/// step rule. Owns its scratch; reuse it across solves (no allocation after the first solve of
+/// a given problem shape). Restarts come from [`kinetik_core::Restarting`].
+pub type GaussNewton = LeastSquares<GaussNewtonOptions>;
 
-impl GaussNewton {
-    /// A solver with the given options.
-    pub fn new(options: GaussNewtonOptions) -> Self {
-        GaussNewton { options, scratch: None }
-    }
-}
+/// Gauss-Newton's rule for abandoning a stagnating attempt while restarts remain: 4 iterations,
+/// 0.9 (less than 10 % decrease). It abandons undamped steps' slower progress less eagerly than
+/// LM's rule, which cost GN successes (measurements in docs/benchmarks.md, "Restarts").
+pub const STAGNATION: StagnationRule = StagnationRule { window: 4, ratio: 0.9 };
 
-impl Solver for GaussNewton {
+impl StepRule for GaussNewtonOptions {
+    type State = ();
+
     fn name(&self) -> &'static str {
         "gauss-newton"
     }
 
-    fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
-        let started = Instant::now();
-        self.options.validate()?;
-        kinetik_core::kinematics::check_q(problem.rig(), q0)?;
-        let opts = &self.options;
-        LsqScratch::ensure(&mut self.scratch, problem)?.solve_with_restarts(
-            problem,
-            q0,
-            &opts.restarts,
-            opts.solver.time_budget,
-            started,
-            report,
-            |b, start, rep, may_abandon| solve_once(opts, problem, start, b, rep, started, may_abandon),
-        )
+    fn solver_options(&self) -> &SolverOptions {
+        &self.solver
     }
-}
 
-fn solve_once(
-    opts: &GaussNewtonOptions,
-    problem: &Problem,
-    q0: &[f64],
-    b: &mut LsqBuffers,
-    report: &mut SolveReport,
-    started: Instant,
-    may_abandon: bool,
-) -> Result<()> {
-    let attempt = LsqAttempt {
-        name: "gauss-newton",
-        options: &opts.solver,
-        restarts: &opts.restarts,
-        stagnation: kinetik_core::StagnationRule::GAUSS_NEWTON,
-        started,
-        may_abandon,
-    };
-    let bounds = problem.bounds();
-    run_bounded_lsq(attempt, problem, q0, b, report, |b, f, report| {
+    fn validate(&self) -> Result<()> {
+        GaussNewtonOptions::validate(self)
+    }
+
+    fn stagnation(&self) -> StagnationRule {
+        STAGNATION
+    }
+
+    fn trial(&self, _: &mut (), b: &mut LsqBuffers, f: f64, p: &mut Counted<'_>) -> (Option<f64>, f64) {
+        let bounds = p.problem().bounds();
         // The Gauss-Newton step on the free parameters (no damping): in the dual form when there
         // are fewer residuals than parameters and J has full row rank, else from JᵀJ. It is
         // projected onto the box, not pinned as LM's is: pinning measured more evaluations for
-        // the undamped step (Panda 171 vs 133, humanoid 53.6 vs 41.6 per solve; docs/design.md).
+        // the undamped step (docs/design.md, "Bounded steps").
         let dual = b.ne.dual_pays();
         if dual {
             b.ne.assemble_dual(&b.ws);
         }
-        if !(dual && b.ne.solve_dual(&b.ws, 0.0, opts.rank_tolerance)) {
+        if !(dual && b.ne.solve_dual(&b.ws, 0.0, self.rank_tolerance)) {
             b.ne.assemble_hessian(&b.ws);
-            b.ne.solve(|_, _| 0.0, opts.rank_tolerance);
+            b.ne.solve(|_, _| 0.0, self.rank_tolerance);
         }
         // Armijo backtracking along the projected path θ(α) = P(θ + α s).
         let mut alpha = 1.0;
-        for _ in 0..=opts.max_backtracks {
+        for _ in 0..=self.max_backtracks {
             for i in 0..b.q.len() {
                 b.trial[i] = b.q[i] + alpha * b.ne.step[i];
             }
             bounds.project(&mut b.trial);
             let dir: f64 = (0..b.q.len()).map(|i| b.ne.g[i] * (b.trial[i] - b.q[i])).sum();
-            let ft = b.evaluate_trial(problem);
-            report.residual_evaluations += 1;
+            let ft = b.evaluate_trial(p);
             // ∇f = 2g, so the Armijo condition reads f(θ(α)) ≤ f + c₁·2gᵀ(θ(α) − θ).
-            if ft.is_finite() && ft < f && ft <= f + opts.armijo * 2.0 * dir {
+            if ft.is_finite() && ft < f && ft <= f + self.armijo * 2.0 * dir {
                 return (Some(ft), 0.0);
             }
-            alpha *= opts.backtrack;
+            alpha *= self.backtrack;
         }
         (None, 0.0)
-    })
+    }
 }

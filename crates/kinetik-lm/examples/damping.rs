@@ -5,7 +5,7 @@
 //! `cargo run --release -p kinetik-lm --example damping`
 use kinetik_core::kinematics::link_pose;
 use kinetik_core::sampling::{SplitMix64, sample_within};
-use kinetik_core::{Goal, Problem, RestartOptions, SolveReport, Solver, StagnationRule, rigs};
+use kinetik_core::{Goal, Problem, RestartOptions, Restarting, SolveReport, Solver, rigs};
 use kinetik_lm::{Damping, LevenbergMarquardt, LmOptions};
 use std::time::Instant;
 
@@ -23,8 +23,8 @@ fn main() {
         ("sugihara 1e-3", Damping::Sugihara { bias: 1e-3 }, false, None),
         ("wampler 1e-3", Damping::Wampler { lambda: 1e-3 }, false, None),
         // The slow fixed-λ rules with LM's own stagnation rule instead of their default.
-        ("sugihara, LM stag.", Damping::Sugihara { bias: 1e-3 }, false, Some(StagnationRule::LM)),
-        ("wampler, LM stag.", Damping::Wampler { lambda: 1e-3 }, false, Some(StagnationRule::LM)),
+        ("sugihara, LM stag.", Damping::Sugihara { bias: 1e-3 }, false, Some(kinetik_lm::STAGNATION)),
+        ("wampler, LM stag.", Damping::Wampler { lambda: 1e-3 }, false, Some(kinetik_lm::STAGNATION)),
     ];
 
     for (rname, rig) in [("panda", rigs::panda()), ("ur5", rigs::ur5())] {
@@ -40,12 +40,9 @@ fn main() {
         }
         for restarts in [0usize, 100] {
             for (name, d, sc, stagnation) in rules {
-                let mut s = LevenbergMarquardt::new(LmOptions {
-                    damping: d,
-                    marquardt_scaling: sc,
-                    restarts: RestartOptions { max_restarts: restarts, seed: 1, stagnation, ..Default::default() },
-                    ..Default::default()
-                });
+                let lm = LevenbergMarquardt::new(LmOptions { damping: d, marquardt_scaling: sc, ..Default::default() });
+                let options = RestartOptions { max_restarts: restarts, seed: 1, stagnation, ..Default::default() };
+                let mut s = Restarting::new(lm, options, None);
                 let mut rep = SolveReport::default();
                 let q0 = rig.zero_pose();
                 let mut times = vec![];

@@ -1,23 +1,20 @@
 //! Levenberg-Marquardt with bounds for kinetik IK problems.
 //!
 //! Each iteration solves the damped normal equations `(JᵀJ + λD) s = −Jᵀr` over the parameters
-//! not held at a bound (the active set, see [`kinetik_core::normal`]), keeps the step in the box
+//! not held at a bound (the active set, see [`kinetik_lsq::bounded`]), keeps the step in the box
 //! by pinning the parameters that would cross a bound, and accepts it only if f decreases. `D`
-//! is the identity, or `diag(JᵀJ)` with Marquardt scaling. The damping λ follows one of the rules in [`Damping`]: the adaptive gain-ratio rule
-//! of Nielsen (1999), or the rules used in IK practice — Chan & Lawrence (λ = c·E, the default,
+//! is the identity, or `diag(JᵀJ)` with Marquardt scaling. The damping λ follows one of the rules
+//! in [`Damping`]: the adaptive gain-ratio rule of Nielsen (1999), or the rules used in IK practice — Chan & Lawrence (λ = c·E, the default,
 //! because it measured best, see `docs/benchmarks.md`), Sugihara (λ = E + w̄) and Wampler (fixed
 //! λ) — each safeguarded so that a step that would increase f is retried with more damping.
 //!
-//! The backend behind the `minpack` feature ([`minpack`]) puts the `levenberg-marquardt` crate on
-//! the same problem for comparison.
+//! The solver is [`LevenbergMarquardt`], the bounded least-squares iteration of `kinetik-lsq`
+//! with [`LmOptions`] as its step rule. `kinetik-backends` puts the `levenberg-marquardt` crate
+//! on the same problems for comparison.
 
-use std::time::Instant;
-
-use kinetik_core::normal::{LsqAttempt, LsqBuffers, LsqScratch, run_bounded_lsq};
-use kinetik_core::{Error, Problem, RestartOptions, Result, SolveReport, Solver, SolverOptions};
-
-#[cfg(feature = "minpack")]
-pub mod minpack;
+use kinetik_core::driver::Counted;
+use kinetik_core::{Error, Result, SolverOptions, StagnationRule, nonneg};
+use kinetik_lsq::{LeastSquares, LsqBuffers, StepRule};
 
 /// How the damping λ is chosen. `E = f/2 = ½‖r‖²` below, the error energy of Sugihara (2011).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,8 +63,6 @@ pub struct LmOptions {
     pub marquardt_scaling: bool,
     /// Rejected trials per iteration before the solve is declared stalled. Default 30.
     pub max_rejections: usize,
-    /// Random restarts (off by default).
-    pub restarts: RestartOptions,
 }
 
 impl Default for LmOptions {
@@ -77,7 +72,6 @@ impl Default for LmOptions {
             damping: Damping::default(),
             marquardt_scaling: false,
             max_rejections: 30,
-            restarts: RestartOptions::default(),
         }
     }
 }
@@ -86,15 +80,11 @@ impl LmOptions {
     /// Checks every field.
     pub fn validate(&self) -> Result<()> {
         self.solver.validate()?;
-        self.restarts.validate()?;
-        let (name, v) = match self.damping {
-            Damping::Nielsen { tau } => ("damping.tau", tau),
-            Damping::Chan { scale } => ("damping.scale", scale),
-            Damping::Sugihara { bias } => ("damping.bias", bias),
-            Damping::Wampler { lambda } => ("damping.lambda", lambda),
-        };
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(Error::InvalidOption { name, reason: format!("must be finite and ≥ 0, got {v}") });
+        match self.damping {
+            Damping::Nielsen { tau } => nonneg("damping.tau", tau)?,
+            Damping::Chan { scale } => nonneg("damping.scale", scale)?,
+            Damping::Sugihara { bias } => nonneg("damping.bias", bias)?,
+            Damping::Wampler { lambda } => nonneg("damping.lambda", lambda)?,
         }
         if self.max_rejections == 0 {
             return Err(Error::InvalidOption { name: "max_rejections", reason: "must be ≥ 1".into() });
@@ -103,93 +93,78 @@ impl LmOptions {
     }
 }
 
-/// The native Levenberg-Marquardt solver. Owns its scratch; reuse it across solves (no
-/// allocation after the first solve of a given problem shape).
-#[derive(Debug, Clone, Default)]
-pub struct LevenbergMarquardt {
-    /// Options, read at every solve.
-    pub options: LmOptions,
-    scratch: Option<LsqScratch>,
+/// The native Levenberg-Marquardt solver: the bounded least-squares iteration with LM's damped
+/// step rule. Owns its scratch; reuse it across solves (no allocation after the first solve of a
+/// given problem shape). Restarts come from [`kinetik_core::Restarting`].
+pub type LevenbergMarquardt = LeastSquares<LmOptions>;
+
+/// LM's rule for abandoning a stagnating attempt while restarts remain, with the Chan and
+/// Nielsen dampings: 2 iterations, 0.7 (less than 30 % decrease), the best of the windows and
+/// ratios measured (docs/benchmarks.md, "Restarts").
+pub const STAGNATION: StagnationRule = StagnationRule { window: 2, ratio: 0.7 };
+
+/// The rule for the slow fixed-λ dampings (Sugihara, Wampler): Gauss-Newton's more patient
+/// 4 iterations and 0.9; with [`STAGNATION`] they lost successes (docs/benchmarks.md).
+pub const STAGNATION_FIXED_DAMPING: StagnationRule = StagnationRule { window: 4, ratio: 0.9 };
+
+/// What LM carries from one iteration to the next within an attempt.
+#[derive(Debug, Clone)]
+pub struct LmState {
+    /// Nielsen's λ (set from JᵀJ at the first iteration) and ν.
+    lambda: f64,
+    nu: f64,
+    /// Fixed rules: the safeguard factor an iteration starts from (see `BOOST_DECAY`).
+    boost: f64,
 }
 
-impl LevenbergMarquardt {
-    /// A solver with the given options.
-    pub fn new(options: LmOptions) -> Self {
-        LevenbergMarquardt { options, scratch: None }
+impl Default for LmState {
+    fn default() -> Self {
+        LmState { lambda: f64::NAN, nu: 2.0, boost: 1.0 }
     }
 }
 
-impl Solver for LevenbergMarquardt {
-    fn name(&self) -> &'static str {
-        "lm"
-    }
-
-    fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
-        let started = Instant::now();
-        self.options.validate()?;
-        kinetik_core::kinematics::check_q(problem.rig(), q0)?;
-        let opts = &self.options;
-        LsqScratch::ensure(&mut self.scratch, problem)?.solve_with_restarts(
-            problem,
-            q0,
-            &opts.restarts,
-            opts.solver.time_budget,
-            started,
-            report,
-            |b, start, rep, may_abandon| solve_once(opts, problem, start, b, rep, started, may_abandon),
-        )
-    }
-}
-
-/// Factor on the fixed rules' λ after each rejected trial. Measured (docs/benchmarks.md,
-/// 2026-12-13, Panda pose targets from the zero pose, 50 restarts, 1000 targets, stagnation rule
-/// 2 / 0.7): mean evaluations per solve 26.4 with 5, against 27.7 with 10 and 27.8 with 3
-/// (medians 16, 17, 16), at equal success; 30 was worse (29.7, with ratio 0.8).
+/// Factor on the fixed rules' λ after each rejected trial: the best of the factors measured
+/// (docs/benchmarks.md, "LM safeguard").
 const SAFEGUARD_BOOST: f64 = 5.0;
 
 /// The next iteration starts from the accepted safeguard factor divided by this (never below
 /// 1), instead of from 1: where the rule's λ is too small (near a constrained or singular
-/// solution), every iteration would otherwise repeat the same rejections. Measured on 5000
-/// Panda targets (seeds 7 and 99), after the bounded steps: 2 took the mean from 22.4 to 21.0
-/// and 20.8 evaluations per solve (median 15 → 14 on seed 7); 5 and 25 gained less; ∞ (no
-/// memory) is the earlier rule.
+/// solution), every iteration would otherwise repeat the same rejections. The best of the
+/// decays measured (docs/benchmarks.md, "LM safeguard").
 const BOOST_DECAY: f64 = 2.0;
 
 /// Floor of a Marquardt scale entry relative to the largest diagonal, so a parameter that does
 /// not move any residual (a zero column of J) is still damped.
 const SCALE_FLOOR: f64 = 1e-9;
 
-fn solve_once(
-    opts: &LmOptions,
-    problem: &Problem,
-    q0: &[f64],
-    b: &mut LsqBuffers,
-    report: &mut SolveReport,
-    started: Instant,
-    may_abandon: bool,
-) -> Result<()> {
-    let attempt = LsqAttempt {
-        name: "lm",
-        options: &opts.solver,
-        restarts: &opts.restarts,
-        // The slow fixed-λ rules keep Gauss-Newton's more patient rule: with LM's they lost
-        // successes (Panda, damping example: Sugihara 99.95 → 99.40 %, Wampler 99.90 → 99.60 %).
-        stagnation: match opts.damping {
-            Damping::Sugihara { .. } | Damping::Wampler { .. } => kinetik_core::StagnationRule::GAUSS_NEWTON,
-            Damping::Chan { .. } | Damping::Nielsen { .. } => kinetik_core::StagnationRule::LM,
-        },
-        started,
-        may_abandon,
-    };
-    let bounds = problem.bounds();
-    // Nielsen state: λ (set from JᵀJ at the first iteration) and ν.
-    let (mut lambda, mut nu) = (f64::NAN, 2.0);
-    // Fixed rules: the safeguard factor an iteration starts from (see `BOOST_DECAY`).
-    let mut carried_boost = 1.0f64;
-    // With D = I and fewer residuals than parameters, the damped step is solved in the dual
-    // (m×m) form; JᵀJ is then never formed.
-    let dual = !opts.marquardt_scaling && b.ne.dual_pays();
-    run_bounded_lsq(attempt, problem, q0, b, report, |b, f, report| {
+impl StepRule for LmOptions {
+    type State = LmState;
+
+    fn name(&self) -> &'static str {
+        "lm"
+    }
+
+    fn solver_options(&self) -> &SolverOptions {
+        &self.solver
+    }
+
+    fn validate(&self) -> Result<()> {
+        LmOptions::validate(self)
+    }
+
+    fn stagnation(&self) -> StagnationRule {
+        match self.damping {
+            Damping::Sugihara { .. } | Damping::Wampler { .. } => STAGNATION_FIXED_DAMPING,
+            Damping::Chan { .. } | Damping::Nielsen { .. } => STAGNATION,
+        }
+    }
+
+    fn trial(&self, st: &mut LmState, b: &mut LsqBuffers, f: f64, p: &mut Counted<'_>) -> (Option<f64>, f64) {
+        let opts = self;
+        let bounds = p.problem().bounds();
+        // With D = I and fewer residuals than parameters, the damped step is solved in the dual
+        // (m×m) form; JᵀJ is then never formed.
+        let dual = !opts.marquardt_scaling && b.ne.dual_pays();
         if dual {
             b.ne.assemble_dual(&b.ws);
         } else {
@@ -199,19 +174,19 @@ fn solve_once(
         // max diag(JᵀJ) = the largest squared column norm of J.
         let max_diag =
             if dual { max_column_norm2(&b.ws) } else { (0..b.ne.dim()).map(|i| b.ne.a[(i, i)]).fold(0.0f64, f64::max) };
-        if lambda.is_nan() {
-            lambda = match opts.damping {
+        if st.lambda.is_nan() {
+            st.lambda = match opts.damping {
                 Damping::Nielsen { tau } => tau * max_diag.max(f64::MIN_POSITIVE),
                 _ => 0.0,
             };
         }
         // Fixed rules: λ from the rule, times a safeguard factor raised on every rejection.
         let energy = 0.5 * f;
-        let (mut boost, mut extra) = (carried_boost, 0.0);
+        let (mut boost, mut extra) = (st.boost, 0.0);
         let mut used_lambda = 0.0;
         for _ in 0..opts.max_rejections {
             let lam = match opts.damping {
-                Damping::Nielsen { .. } => lambda,
+                Damping::Nielsen { .. } => st.lambda,
                 Damping::Chan { scale } => boost * scale * energy + extra,
                 Damping::Sugihara { bias } => boost * (energy + bias) + extra,
                 Damping::Wampler { lambda } => boost * lambda + extra,
@@ -237,27 +212,26 @@ fn solve_once(
                 // Reuse `step` to hold the projected step s = trial − q for the model.
                 b.ne.step[i] = b.trial[i] - b.q[i];
             }
-            let ft = b.evaluate_trial(problem);
-            report.residual_evaluations += 1;
+            let ft = b.evaluate_trial(p);
             let decreased = ft.is_finite() && ft < f;
             match opts.damping {
                 Damping::Nielsen { .. } => {
                     let pred = b.ne.predicted_decrease_from(&b.ws, b.ne.step.as_slice());
                     let rho = if pred > 0.0 { (f - ft) / pred } else { -1.0 };
                     if decreased && rho > 0.0 {
-                        lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
-                        nu = 2.0;
+                        st.lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+                        st.nu = 2.0;
                         return (Some(ft), used_lambda);
                     }
-                    lambda *= nu;
-                    nu *= 2.0;
-                    if lambda == 0.0 {
-                        lambda = max_diag.max(1.0) * 1e-12;
+                    st.lambda *= st.nu;
+                    st.nu *= 2.0;
+                    if st.lambda == 0.0 {
+                        st.lambda = max_diag.max(1.0) * 1e-12;
                     }
                 }
                 _ => {
                     if decreased {
-                        carried_boost = (boost / BOOST_DECAY).max(1.0);
+                        st.boost = (boost / BOOST_DECAY).max(1.0);
                         return (Some(ft), used_lambda);
                     }
                     // Safeguard: more damping, and some even where the rule gives λ = 0.
@@ -265,12 +239,12 @@ fn solve_once(
                     extra = if extra == 0.0 { 1e-9 * max_diag.max(1e-12) } else { extra * 10.0 };
                 }
             }
-            if !lambda.is_finite() {
+            if !st.lambda.is_finite() {
                 break;
             }
         }
         (None, used_lambda)
-    })
+    }
 }
 
 /// The largest squared column norm of J, i.e. max diag(JᵀJ), without forming JᵀJ.

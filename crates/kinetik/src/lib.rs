@@ -9,8 +9,8 @@
 //! | `lm` | native Levenberg-Marquardt ([`lm`]) | yes |
 //! | `gauss-newton` | native Gauss-Newton ([`gauss_newton`]) | yes |
 //! | `ccd` | Cyclic Coordinate Descent ([`ccd`]) | yes |
-//! | `minpack` | the `levenberg-marquardt` crate as a backend | no |
-//! | `argmin` | argmin's Gauss-Newton and L-BFGS as backends | no |
+//! | `minpack` | the `levenberg-marquardt` crate as a backend ([`backends`]) | no |
+//! | `argmin` | argmin's Gauss-Newton and L-BFGS as backends ([`backends`]) | no |
 //! | `urdf` | URDF files → rigs ([`urdf`]) | no |
 //! | `parallel` | batch solving over threads ([`batch`], std scoped threads) | no |
 //!
@@ -40,6 +40,8 @@ use std::str::FromStr;
 pub use kinetik_core;
 pub use kinetik_core::*;
 
+#[cfg(any(feature = "minpack", feature = "argmin"))]
+pub use kinetik_backends as backends;
 #[cfg(feature = "ccd")]
 pub use kinetik_ccd as ccd;
 #[cfg(feature = "gauss-newton")]
@@ -154,65 +156,55 @@ impl SolverKind {
         }
     }
 
-    /// A solver of this kind with `config`, or [`Error::NotCompiled`].
-    ///
-    /// The native GN and LM restart by themselves; CCD and the backends are wrapped in
-    /// [`Restarting`] when restarts are asked for, so every kind gets the same global search.
+    /// A solver of this kind with `config`, or [`Error::NotCompiled`]. With restarts asked for,
+    /// every kind is wrapped in [`Restarting`], the one restart path.
     pub fn build(self, config: &SolverConfig) -> Result<Box<dyn Solver + Send>, Error> {
         if let Some(o) = &config.options {
             o.validate()?;
         }
         config.restarts.validate()?;
-        #[allow(unused_variables)]
-        let opts = |_default: SolverOptions| config.options.clone().unwrap_or_else(|| self.default_options());
-        #[allow(unused_variables)]
-        let wrap = |s: Box<dyn Solver + Send>| -> Box<dyn Solver + Send> {
-            if config.restarts.max_restarts == 0 {
-                s
-            } else {
-                let budget = config.options.as_ref().and_then(|o| o.time_budget);
-                Box::new(Restarting::new(s, config.restarts.clone(), budget))
-            }
-        };
+        let solver = self.build_single(config.options.clone().unwrap_or_else(|| self.default_options()))?;
+        Ok(if config.restarts.max_restarts == 0 {
+            solver
+        } else {
+            let budget = config.options.as_ref().and_then(|o| o.time_budget);
+            Box::new(Restarting::new(solver, config.restarts.clone(), budget))
+        })
+    }
+
+    /// One solver of this kind with shared options `solver` and its own defaults otherwise.
+    #[allow(unused_variables)]
+    fn build_single(self, solver: SolverOptions) -> Result<Box<dyn Solver + Send>, Error> {
         match self {
             #[cfg(feature = "lm")]
-            SolverKind::Lm => Ok(Box::new(lm::LevenbergMarquardt::new(lm::LmOptions {
-                solver: opts(SolverOptions::default()),
-                restarts: config.restarts.clone(),
-                ..Default::default()
-            }))),
+            SolverKind::Lm => Ok(Box::new(lm::LevenbergMarquardt::new(lm::LmOptions { solver, ..Default::default() }))),
             #[cfg(feature = "gauss-newton")]
             SolverKind::GaussNewton => Ok(Box::new(gauss_newton::GaussNewton::new(gauss_newton::GaussNewtonOptions {
-                solver: opts(SolverOptions::default()),
-                restarts: config.restarts.clone(),
+                solver,
                 ..Default::default()
             }))),
             #[cfg(feature = "ccd")]
-            SolverKind::Ccd => {
-                let d = ccd::CcdOptions::default();
-                Ok(wrap(Box::new(ccd::Ccd::new(ccd::CcdOptions { solver: opts(d.solver.clone()), ..d }))))
-            }
+            SolverKind::Ccd => Ok(Box::new(ccd::Ccd::new(ccd::CcdOptions { solver, ..Default::default() }))),
             #[cfg(feature = "minpack")]
             SolverKind::MinpackLm => {
-                let d = lm::minpack::MinpackLmOptions::default();
-                Ok(wrap(Box::new(lm::minpack::MinpackLm::new(lm::minpack::MinpackLmOptions {
-                    solver: opts(d.solver.clone()),
-                    ..d
-                }))))
+                Ok(Box::new(backends::minpack::MinpackLm::new(backends::minpack::MinpackLmOptions {
+                    solver,
+                    ..Default::default()
+                })))
             }
             #[cfg(feature = "argmin")]
             SolverKind::ArgminGaussNewton => {
-                let d = gauss_newton::argmin_backend::ArgminGaussNewtonOptions::default();
-                Ok(wrap(Box::new(gauss_newton::argmin_backend::ArgminGaussNewton::new(
-                    gauss_newton::argmin_backend::ArgminGaussNewtonOptions { solver: opts(d.solver.clone()), ..d },
-                ))))
+                Ok(Box::new(backends::argmin::ArgminGaussNewton::new(backends::argmin::ArgminGaussNewtonOptions {
+                    solver,
+                    ..Default::default()
+                })))
             }
             #[cfg(feature = "argmin")]
             SolverKind::ArgminLbfgs => {
-                let d = gauss_newton::argmin_backend::ArgminLbfgsOptions::default();
-                Ok(wrap(Box::new(gauss_newton::argmin_backend::ArgminLbfgs::new(
-                    gauss_newton::argmin_backend::ArgminLbfgsOptions { solver: opts(d.solver.clone()), ..d },
-                ))))
+                Ok(Box::new(backends::argmin::ArgminLbfgs::new(backends::argmin::ArgminLbfgsOptions {
+                    solver,
+                    ..Default::default()
+                })))
             }
             #[allow(unreachable_patterns)]
             _ => Err(Error::NotCompiled { name: self.name(), feature: self.feature() }),

@@ -36,7 +36,7 @@ fn the_core_alone_solves_the_two_limb_arm() {
     let mut p = Problem::new(rig);
     p.add_goal(Goal::position(tip, Point3::new(tx, ty, 0.0))).unwrap();
     // A tiny bias selects the φ > 0 branch without moving the solution measurably.
-    p.add_term(Box::new(ElbowBias(1e-12))).unwrap();
+    p.add_term(ElbowBias(1e-12)).unwrap();
     let mut s = GradientDescent { options: SolverOptions { max_iterations: 20_000, ..Default::default() } };
     let r = s.solve(&p, &[0.1, 0.5]).unwrap();
     // Law of cosines: φ = acos((d² − a² − b²)/(2ab)), θ = atan2(ty, tx) − atan2(b sin φ, a + b cos φ).

@@ -1,81 +1,16 @@
-//! Shared test helpers: random rigs (after kinetik-core's own test strategies), random problems
-//! and a small deterministic generator.
+//! Shared test helpers: random problems on the test kit's random rigs.
 #![allow(dead_code)]
 
-use kinetik_core::nalgebra::{DMatrixViewMut, Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use kinetik_core::nalgebra::{DMatrixViewMut, Point3, Vector3};
 use kinetik_core::{
-    Constraint, ConstraintPenalty, EvalContext, Goal, JointKind, JointLimitPenalty, JointSpec, LinkId, OneSidedPenalty,
-    PosePrior, Problem, Regularization, Rig, RigBuilder, Side, kinematics::link_pose,
+    Constraint, ConstraintPenalty, EvalContext, Goal, JointLimitPenalty, LinkId, OneSidedPenalty, PosePrior, Problem,
+    Regularization, Rig, Side, kinematics::link_pose,
 };
+use kinetik_testkit::strategies::{build_rig, joint_descs};
 use proptest::prelude::*;
 
-/// xorshift64*: deterministic, dependency-free.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    /// Uniform in [a, b).
-    pub fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
-/// A joint's random description: parent choice, kind (0 rev, 1 pris, 2 fixed, 3 mimic), axis,
-/// origin translation and rotation, and limits choice (0 none, else a random range).
-pub type JointDesc = (usize, u8, [f64; 3], [f64; 3], [f64; 3], (u8, f64, f64));
-
-fn vec3(range: f64) -> impl Strategy<Value = [f64; 3]> {
-    [-range..range, -range..range, -range..range]
-}
-
-pub fn joint_descs(max: usize) -> impl Strategy<Value = Vec<JointDesc>> {
-    prop::collection::vec(
-        (0usize..1000, 0u8..4, vec3(1.0), vec3(0.6), vec3(3.1), (0u8..3, -2.5f64..0.0, 0.0f64..2.5)),
-        1..=max,
-    )
-}
-
-/// Builds a rig from descriptions (as kinetik-core's tests do). `mimic`: allow mimic joints.
-pub fn build_rig(descs: &[JointDesc], tree: bool, mimic: bool) -> Rig {
-    let mut b = RigBuilder::new("l0");
-    let mut last_dof: Option<String> = None;
-    for (i, (p, kind, axis, t, r, lim)) in descs.iter().enumerate() {
-        let parent = if tree { p % (i + 1) } else { i };
-        let mut axis = Vector3::from(*axis);
-        if axis.norm() < 1e-3 {
-            axis = Vector3::z();
-        }
-        let origin = Isometry3::from_parts(
-            Translation3::from(Vector3::from(*t)),
-            UnitQuaternion::from_scaled_axis(Vector3::from(*r)),
-        );
-        let name = format!("j{i}");
-        let k = match kind {
-            1 => JointKind::prismatic(axis),
-            2 => JointKind::Fixed,
-            _ => JointKind::revolute(axis),
-        };
-        let mut spec = JointSpec::new(name.clone(), format!("l{parent}"), format!("l{}", i + 1), k).origin(origin);
-        if lim.0 != 0 && *kind != 2 {
-            spec = spec.limits(lim.1, lim.2);
-        }
-        if mimic
-            && *kind == 3
-            && let Some(of) = &last_dof
-        {
-            spec = spec.mimic(of.clone(), 0.5 + (i as f64) * 0.25, 0.1);
-        } else if *kind != 2 {
-            last_dof = Some(name);
-        }
-        b.push(spec);
-    }
-    b.build().expect("random rig is valid")
-}
+/// The project's seeded generator.
+pub use kinetik_core::sampling::SplitMix64 as Rng;
 
 /// A constraint that reads kinematics: link `link`'s origin stays above z = `floor`.
 #[derive(Debug)]
@@ -132,7 +67,7 @@ pub fn random_q(rig: &Rig, rng: &mut Rng) -> Vec<f64> {
 /// Builds the problem: each goal's target is FK of a random configuration (sometimes perturbed,
 /// so some are unreachable).
 pub fn build_problem(rig: &Rig, d: &ProblemDesc) -> Problem {
-    let mut rng = Rng(d.seed);
+    let mut rng = Rng::new(d.seed);
     let n = rig.dof();
     let mut p = Problem::new(rig.clone());
     for &(link, kind, aniso) in &d.goals {
@@ -153,18 +88,18 @@ pub fn build_problem(rig: &Rig, d: &ProblemDesc) -> Problem {
         p.add_goal(g).unwrap();
     }
     if d.regularize {
-        p.add_regularization(Regularization::toward(random_q(rig, &mut rng), 1e-2)).unwrap();
+        p.add_term(Regularization::toward(random_q(rig, &mut rng), 1e-2)).unwrap();
     }
     if d.prior {
-        p.add_pose_prior(PosePrior::nearest(vec![random_q(rig, &mut rng), random_q(rig, &mut rng)], 1e-2)).unwrap();
+        p.add_term(PosePrior::nearest(vec![random_q(rig, &mut rng), random_q(rig, &mut rng)], 1e-2)).unwrap();
     }
     if d.penalties {
-        p.add_joint_limit_penalty(JointLimitPenalty::new(vec![-1.0; n], vec![1.0; n], 1.0)).unwrap();
-        p.add_one_sided_penalty(OneSidedPenalty::new(0, Side::AtLeast, 0.0, 0.1)).unwrap();
+        p.add_term(JointLimitPenalty::new(vec![-1.0; n], vec![1.0; n], 1.0)).unwrap();
+        p.add_term(OneSidedPenalty::new(0, Side::AtLeast, 0.0, 0.1)).unwrap();
     }
     if d.kinematic_term {
         let link = LinkId::new(rig.link_count() - 1);
-        p.add_constraint_penalty(ConstraintPenalty::new(Box::new(AboveFloor { link, floor: -0.2 }), 0.1)).unwrap();
+        p.add_term(ConstraintPenalty::new(Box::new(AboveFloor { link, floor: -0.2 }), 0.1)).unwrap();
     }
     p
 }

@@ -16,8 +16,8 @@
 //! (by about `‖∇f_goal‖ / (2k²)` when a goal pulls against a limit, more when it stopped early).
 //! The returned θ is therefore **clamped into the bounds**, the final cost and goal errors are
 //! computed at the clamped θ (by [`SolveReport::finish`]), and how far the unclamped θ was
-//! outside is reported by [`MinpackLm::last_bound_violation`] (and counted by
-//! [`MinpackLm::clamped_solves`]); `SolveReport` has no field for it.
+//! outside is reported by the solver's [`ClampLog`] ([`MinpackLm::clamp_log`]);
+//! `SolveReport` has no field for it.
 //!
 //! # Options mapping
 //!
@@ -67,9 +67,11 @@ use kinetik_core::nalgebra::storage::Owned;
 use kinetik_core::nalgebra::{DMatrix, DVector, Dyn};
 use kinetik_core::{
     Error, IterationRecord, Problem, Result, SolveReport, Solver, SolverOptions, StopRule, Termination, Workspace,
-    initial_point,
+    positive,
 };
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+
+use crate::common::{ClampLog, finish_clamped, penalty_cost, penalty_row, start};
 
 /// Options of [`MinpackLm`].
 #[derive(Debug, Clone, PartialEq)]
@@ -116,18 +118,8 @@ impl MinpackLmOptions {
     /// Checks every field is in range (the crate panics on some out-of-range values).
     pub fn validate(&self) -> Result<()> {
         self.solver.validate()?;
-        if !(self.penalty_weight.is_finite() && self.penalty_weight > 0.0) {
-            return Err(Error::InvalidOption {
-                name: "penalty_weight",
-                reason: format!("must be finite and > 0, got {}", self.penalty_weight),
-            });
-        }
-        if !(self.stepbound.is_finite() && self.stepbound > 0.0) {
-            return Err(Error::InvalidOption {
-                name: "stepbound",
-                reason: format!("must be finite and > 0, got {}", self.stepbound),
-            });
-        }
+        positive("penalty_weight", self.penalty_weight)?;
+        positive("stepbound", self.stepbound)?;
         if self.max_evaluations == Some(0) {
             return Err(Error::InvalidOption { name: "max_evaluations", reason: "must be ≥ 1".into() });
         }
@@ -142,25 +134,18 @@ impl MinpackLmOptions {
 pub struct MinpackLm {
     /// The options.
     pub options: MinpackLmOptions,
-    last_violation: f64,
-    clamped: usize,
+    log: ClampLog,
 }
 
 impl MinpackLm {
     /// A solver with the given options.
     pub fn new(options: MinpackLmOptions) -> Self {
-        MinpackLm { options, last_violation: 0.0, clamped: 0 }
+        MinpackLm { options, log: ClampLog::default() }
     }
 
-    /// How far (max over parameters, in the parameter's unit) the crate's θ was outside the
-    /// bounds in the last solve, before the clamp; `0.0` if it was inside.
-    pub fn last_bound_violation(&self) -> f64 {
-        self.last_violation
-    }
-
-    /// Number of solves, since construction, whose result had to be clamped into the bounds.
-    pub fn clamped_solves(&self) -> usize {
-        self.clamped
+    /// How far the crate's θ left the bounds before it was clamped.
+    pub fn clamp_log(&self) -> ClampLog {
+        self.log
     }
 }
 
@@ -202,13 +187,7 @@ impl Adapter<'_, '_> {
     fn eval(&self, inner: &mut Inner<'_>, with_jacobian: bool) -> f64 {
         let q = self.params.as_slice();
         let f = self.problem.evaluate_unchecked(q, &mut inner.ws, with_jacobian);
-        let b = self.problem.bounds();
-        let pen: f64 = q
-            .iter()
-            .zip(b.lower().iter().zip(b.upper()))
-            .map(|(&x, (&l, &u))| (self.weight * kinetik_core::Bounds::violation(x, l, u).0).powi(2))
-            .sum();
-        let fp = f + pen;
+        let fp = f + penalty_cost(self.problem.bounds(), self.weight, q);
         if fp.is_finite() && fp < inner.best.0 {
             inner.best.0 = fp;
             inner.best.1.clear();
@@ -265,7 +244,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Adapter<'_, '_> {
         let mut r = DVector::zeros(self.rows());
         r.rows_mut(0, m).copy_from(inner.ws.residual());
         for (i, &x) in self.params.iter().enumerate() {
-            r[m + i] = self.weight * kinetik_core::Bounds::violation(x, b.lower()[i], b.upper()[i]).0;
+            r[m + i] = penalty_row(b, self.weight, i, x).0;
         }
         Some(r)
     }
@@ -282,7 +261,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Adapter<'_, '_> {
         let mut jac = DMatrix::zeros(m + n, n);
         jac.rows_mut(0, m).copy_from(inner.ws.jacobian());
         for (i, &x) in self.params.iter().enumerate() {
-            jac[(m + i, i)] = self.weight * kinetik_core::Bounds::violation(x, b.lower()[i], b.upper()[i]).1;
+            jac[(m + i, i)] = penalty_row(b, self.weight, i, x).1;
         }
         let q = self.params.as_slice();
         if let Some((before, prev)) = inner.last.as_mut() {
@@ -294,9 +273,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Adapter<'_, '_> {
                 let r = inner.ws.residual();
                 for j in 0..n {
                     let mut g = inner.ws.jacobian().column(j).dot(r);
-                    g += jac[(m + j, j)]
-                        * self.weight
-                        * kinetik_core::Bounds::violation(q[j], b.lower()[j], b.upper()[j]).0;
+                    g += jac[(m + j, j)] * penalty_row(b, self.weight, j, q[j]).0;
                     grad = grad.max((2.0 * g).abs());
                 }
                 h.push(IterationRecord {
@@ -359,13 +336,7 @@ impl Solver for MinpackLm {
     fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
         let started = Instant::now();
         self.options.validate()?;
-        report.reset(self.name());
-        let mut q = Vec::with_capacity(problem.dof());
-        initial_point(problem, q0, &mut q)?;
-        let mut ws = problem.workspace();
-        problem.check(&q, &ws)?;
-        report.initial_cost = problem.evaluate_unchecked(&q, &mut ws, false);
-        report.residual_evaluations = 1;
+        let (mut q, ws) = start(problem, q0, report, Solver::name(self))?;
         let q_start = q.clone();
 
         let o = &self.options;
@@ -413,13 +384,6 @@ impl Solver for MinpackLm {
         } else {
             q.extend_from_slice(&best.1);
         }
-        let b = problem.bounds();
-        self.last_violation = b.max_violation(&q);
-        if self.last_violation > 0.0 {
-            self.clamped += 1;
-            b.project(&mut q);
-        }
-
         report.history = history;
         report.termination = termination;
         report.residual_evaluations += residual_evaluations;
@@ -431,8 +395,7 @@ impl Solver for MinpackLm {
         } else {
             jacobian_evaluations
         };
-        // Clamping can cost more than the start did: never return worse than the start.
-        report.finish_no_worse(problem, &q, &q_start, &mut ws, started);
+        finish_clamped(problem, &mut q, &q_start, &mut self.log, &mut ws, report, started);
         Ok(())
     }
 }

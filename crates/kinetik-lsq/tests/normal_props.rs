@@ -4,14 +4,12 @@
 //! column dot products above; the reference here is the full `J.transpose() * J` of the stored
 //! Jacobian, whatever the block order, size or structure.
 
-mod common;
-
-use common::rig_and_q;
 use kinetik_core::kinematics::link_pose;
-use kinetik_core::linalg::cholesky_solve;
 use kinetik_core::nalgebra::{DMatrix, DVector, Point3};
-use kinetik_core::normal::NormalEquations;
 use kinetik_core::{GaussianPrior, Goal, JointLimitPenalty, LinkId, PosePrior, Problem, Regularization};
+use kinetik_lsq::NormalEquations;
+use kinetik_lsq::linalg::cholesky_solve;
+use kinetik_testkit::strategies::rig_and_q;
 use proptest::prelude::*;
 
 /// Adds block `kind` (0 pose goal, 1 position goal, 2 regularisation, 3 pose prior, 4 soft
@@ -33,19 +31,19 @@ fn add_block(p: &mut Problem, kind: u8, q: &[f64]) {
         }
         2 => {
             let w: Vec<f64> = (0..n).map(|i| 0.1 + 0.05 * i as f64).collect();
-            p.add_regularization(Regularization::new(w, vec![0.2; n])).unwrap();
+            p.add_term(Regularization::new(w, vec![0.2; n])).unwrap();
         }
         3 => {
-            p.add_pose_prior(PosePrior::nearest(vec![vec![1.0; n], vec![-1.0; n]], 0.3)).unwrap();
+            p.add_term(PosePrior::nearest(vec![vec![1.0; n], vec![-1.0; n]], 0.3)).unwrap();
         }
         4 => {
             // Tight limits, so that some rows are active (non-zero) at q.
-            p.add_joint_limit_penalty(JointLimitPenalty::new(vec![-0.5; n], vec![0.5; n], 1e-2)).unwrap();
+            p.add_term(JointLimitPenalty::new(vec![-0.5; n], vec![0.5; n], 1e-2)).unwrap();
         }
         _ => {
             let cov: Vec<f64> =
                 (0..n * n).map(|k| if k / n == k % n { 1.0 } else { 0.3 / (1.0 + (k / n + k % n) as f64) }).collect();
-            p.add_gaussian_prior(GaussianPrior::new(vec![0.1; n], &cov, 0.5).unwrap()).unwrap();
+            p.add_term(GaussianPrior::new(vec![0.1; n], &cov, 0.5).unwrap()).unwrap();
         }
     }
 }
@@ -169,11 +167,11 @@ fn workspace_of_another_layout_is_refused() {
     let target = link_pose(&rig, tip, &rig.mid_pose()).unwrap();
     let mut a = Problem::new(rig.clone());
     a.add_goal(Goal::pose(tip, target)).unwrap();
-    a.add_regularization(Regularization::toward_zero(n, 1e-3)).unwrap();
+    a.add_term(Regularization::toward_zero(n, 1e-3)).unwrap();
     let mut b = Problem::new(rig.clone());
     b.add_goal(Goal::pose(tip, target)).unwrap();
     let cov: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { 1.0 } else { 0.0 }).collect();
-    b.add_gaussian_prior(GaussianPrior::new(vec![0.0; n], &cov, 1e-3).unwrap()).unwrap();
+    b.add_term(GaussianPrior::new(vec![0.0; n], &cov, 1e-3).unwrap()).unwrap();
     assert_eq!(a.residual_dim(), b.residual_dim());
     let q = rig.mid_pose();
     assert!(b.check(&q, &a.workspace()).is_err());

@@ -15,8 +15,7 @@
 //! inside; infinite bounds give a zero row), with `k` the `penalty_weight` option. The returned
 //! θ is **clamped into the bounds**, the final cost and goal errors are those at the clamped θ
 //! ([`SolveReport::finish`]), and how far argmin's θ was outside is reported by
-//! `last_bound_violation()` / `clamped_solves()` on each solver (`SolveReport` has no field for
-//! it).
+//! each solver's [`ClampLog`] (`clamp_log()`; `SolveReport` has no field for it).
 //!
 //! # Options mapping
 //!
@@ -62,7 +61,7 @@
 //!
 //! Every solve allocates (argmin works on owned vectors and matrices).
 //!
-//! # Limitations found in argmin 0.11 (measured in `tests/argmin_backend.rs`)
+//! # Limitations found in argmin 0.11 (measured in `tests/argmin.rs`)
 //!
 //! - `GaussNewtonLS` computes its direction with `(JᵀJ).inv()`, which fails on an exactly
 //!   singular matrix (a parameter that moves no goal) and gives garbage on a numerically singular
@@ -90,16 +89,11 @@ use argmin::solver::linesearch::{BacktrackingLineSearch, MoreThuenteLineSearch};
 use argmin::solver::quasinewton::LBFGS;
 use kinetik_core::nalgebra::{DMatrix, DVector};
 use kinetik_core::{
-    Error, IterationRecord, Problem, Result, SolveReport, Solver, SolverOptions, Termination, Workspace, initial_point,
+    Error, IterationRecord, Problem, Result, SolveReport, Solver, SolverOptions, Termination, Workspace, nonneg,
+    positive,
 };
 
-fn check_positive(name: &'static str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidOption { name, reason: format!("must be finite and > 0, got {v}") })
-    }
-}
+use crate::common::{ClampLog, finish_clamped, penalty_row, start};
 
 /// Options of [`ArgminGaussNewton`].
 #[derive(Debug, Clone, PartialEq)]
@@ -149,14 +143,8 @@ impl ArgminGaussNewtonOptions {
     /// Checks every field is in range.
     pub fn validate(&self) -> Result<()> {
         self.solver.validate()?;
-        check_positive("penalty_weight", self.penalty_weight)?;
-        if !(self.regularization.is_finite() && self.regularization >= 0.0) {
-            return Err(Error::InvalidOption {
-                name: "regularization",
-                reason: format!("must be finite and ≥ 0, got {}", self.regularization),
-            });
-        }
-        Ok(())
+        positive("penalty_weight", self.penalty_weight)?;
+        nonneg("regularization", self.regularization)
     }
 }
 
@@ -182,19 +170,12 @@ impl ArgminLbfgsOptions {
     /// Checks every field is in range.
     pub fn validate(&self) -> Result<()> {
         self.solver.validate()?;
-        check_positive("penalty_weight", self.penalty_weight)?;
+        positive("penalty_weight", self.penalty_weight)?;
         if self.memory == 0 {
             return Err(Error::InvalidOption { name: "memory", reason: "must be ≥ 1".into() });
         }
         Ok(())
     }
-}
-
-/// Bookkeeping of the penalty's clamp, shared by both solvers.
-#[derive(Debug, Clone, Copy, Default)]
-struct ClampLog {
-    last_violation: f64,
-    clamped: usize,
 }
 
 /// argmin's `GaussNewtonLS` with a `MoreThuenteLineSearch`, as a [`Solver`] (name
@@ -213,15 +194,9 @@ impl ArgminGaussNewton {
         ArgminGaussNewton { options, log: ClampLog::default() }
     }
 
-    /// How far (max over parameters) argmin's θ was outside the bounds in the last solve, before
-    /// the clamp; `0.0` if inside.
-    pub fn last_bound_violation(&self) -> f64 {
-        self.log.last_violation
-    }
-
-    /// Number of solves, since construction, whose result had to be clamped into the bounds.
-    pub fn clamped_solves(&self) -> usize {
-        self.log.clamped
+    /// How far argmin's θ left the bounds before it was clamped.
+    pub fn clamp_log(&self) -> ClampLog {
+        self.log
     }
 }
 
@@ -241,15 +216,9 @@ impl ArgminLbfgs {
         ArgminLbfgs { options, log: ClampLog::default() }
     }
 
-    /// How far (max over parameters) argmin's θ was outside the bounds in the last solve, before
-    /// the clamp; `0.0` if inside.
-    pub fn last_bound_violation(&self) -> f64 {
-        self.log.last_violation
-    }
-
-    /// Number of solves, since construction, whose result had to be clamped into the bounds.
-    pub fn clamped_solves(&self) -> usize {
-        self.log.clamped
+    /// How far argmin's θ left the bounds before it was clamped.
+    pub fn clamp_log(&self) -> ClampLog {
+        self.log
     }
 }
 
@@ -283,9 +252,9 @@ struct Adapter<'a> {
 }
 
 impl Adapter<'_> {
-    fn new_cache(problem: &Problem, rows: usize, q0: &[f64]) -> Cache {
+    fn new_cache(ws: Workspace, problem: &Problem, rows: usize, q0: &[f64]) -> Cache {
         Cache {
-            ws: problem.workspace(),
+            ws,
             q: q0.to_vec(),
             valid: false,
             has_jacobian: false,
@@ -322,10 +291,10 @@ impl Adapter<'_> {
                 c.jac.rows_mut(0, m).copy_from(c.ws.jacobian());
             }
             for (i, &x) in q.iter().enumerate() {
-                let (v, d) = kinetik_core::Bounds::violation(x, b.lower()[i], b.upper()[i]);
-                c.r[m + i] = self.weight * v;
+                let (v, d) = penalty_row(b, self.weight, i, x);
+                c.r[m + i] = v;
                 if with_jacobian {
-                    c.jac[(m + i, i)] = self.weight * d;
+                    c.jac[(m + i, i)] = d;
                 }
             }
             if let Some((s, q0)) = self.reg {
@@ -455,18 +424,6 @@ struct RunOutcome {
     param: Option<DVector<f64>>,
 }
 
-/// Shared set-up of a solve: clamped θ₀, checks, `initial_cost`.
-fn start(problem: &Problem, q0: &[f64], report: &mut SolveReport, name: &'static str) -> Result<(Vec<f64>, f64)> {
-    report.reset(name);
-    let mut q = Vec::with_capacity(problem.dof());
-    initial_point(problem, q0, &mut q)?;
-    let mut ws = problem.workspace();
-    problem.check(&q, &ws)?;
-    report.initial_cost = problem.evaluate_unchecked(&q, &mut ws, false);
-    report.residual_evaluations = 1;
-    Ok((q, report.initial_cost))
-}
-
 /// Shared end of a solve: picks θ, maps an `Err` run, clamps, counts and finishes the report.
 #[allow(clippy::too_many_arguments)]
 fn finish_solve(
@@ -496,12 +453,6 @@ fn finish_solve(
             }
         }
     };
-    let b = problem.bounds();
-    log.last_violation = b.max_violation(&q);
-    if log.last_violation > 0.0 {
-        log.clamped += 1;
-        b.project(&mut q);
-    }
     let mut rec = recorder.inner.borrow_mut();
     report.termination = termination;
     report.iterations = rec.iterations;
@@ -509,8 +460,7 @@ fn finish_solve(
     let mut cache = adapter.cache.borrow_mut();
     report.residual_evaluations += cache.residual_evaluations;
     report.jacobian_evaluations = cache.jacobian_evaluations;
-    // Clamping can cost more than the start did: never return worse than the start.
-    report.finish_no_worse(problem, &q, start, &mut cache.ws, started);
+    finish_clamped(problem, &mut q, start, log, &mut cache.ws, report, started);
 }
 
 fn map_reason(reason: Option<&TerminationReason>, converged: Termination) -> Termination {
@@ -531,11 +481,11 @@ impl Solver for ArgminGaussNewton {
     fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
         let started = Instant::now();
         self.options.validate()?;
-        let (q, _) = start(problem, q0, report, self.name())?;
+        let (q, ws) = start(problem, q0, report, Solver::name(self))?;
         let o = &self.options;
         let reg = (o.regularization > 0.0).then_some((o.regularization.sqrt(), q.as_slice()));
         let rows = problem.residual_dim() + problem.dof() * if reg.is_some() { 2 } else { 1 };
-        let cache = RefCell::new(Adapter::new_cache(problem, rows, &q));
+        let cache = RefCell::new(Adapter::new_cache(ws, problem, rows, &q));
         let adapter = Adapter { problem, weight: o.penalty_weight, reg, cache: &cache };
         let recorder = Recorder {
             inner: Rc::new(RefCell::new(RecorderData {
@@ -616,10 +566,10 @@ impl Solver for ArgminLbfgs {
     fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
         let started = Instant::now();
         self.options.validate()?;
-        let (q, _) = start(problem, q0, report, self.name())?;
+        let (q, ws) = start(problem, q0, report, Solver::name(self))?;
         let o = &self.options;
         let rows = problem.residual_dim() + problem.dof();
-        let cache = RefCell::new(Adapter::new_cache(problem, rows, &q));
+        let cache = RefCell::new(Adapter::new_cache(ws, problem, rows, &q));
         let adapter = Adapter { problem, weight: o.penalty_weight, reg: None, cache: &cache };
         let recorder = Recorder {
             inner: Rc::new(RefCell::new(RecorderData {

@@ -5,7 +5,7 @@
 //! works in caller-owned buffers and handles the positive *semi*-definite `JᵀJ` of a singular
 //! pose, which is exactly when Gauss-Newton needs care.
 
-use nalgebra::{DMatrix, DVector};
+use kinetik_core::nalgebra::{DMatrix, DVector};
 
 /// Solves `A x = b` for a symmetric positive semi-definite `A` by Cholesky with diagonal
 /// pivoting, overwriting `a` with the factor and `b` with `x`. Returns the numerical rank.
@@ -281,26 +281,22 @@ pub(crate) fn dot4(a: &[f64], b: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn lcg(seed: &mut u64) -> f64 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        ((*seed >> 11) as f64) / (1u64 << 53) as f64 - 0.5
-    }
+    use kinetik_core::sampling::SplitMix64;
 
     /// Full rank: the solution satisfies A x = b (residual check, independent of the method).
     /// Rank deficient (A = JᵀJ with J of rank r, b = Jᵀ y): A x = b still holds exactly.
     #[test]
     fn solves_full_rank_and_rank_deficient_systems() {
-        let mut seed = 7u64;
+        let mut seed = SplitMix64::new(7);
         for n in 1..9 {
             for rank_def in 0..n.min(3) {
                 let m = n + 2;
                 let r = n - rank_def;
                 // J = U Vᵀ with U m×r, V n×r random: rank r.
-                let u = DMatrix::from_fn(m, r, |_, _| lcg(&mut seed));
-                let v = DMatrix::from_fn(n, r, |_, _| lcg(&mut seed));
+                let u = DMatrix::from_fn(m, r, |_, _| seed.uniform(-0.5, 0.5));
+                let v = DMatrix::from_fn(n, r, |_, _| seed.uniform(-0.5, 0.5));
                 let j = &u * v.transpose();
-                let y = DVector::from_fn(m, |_, _| lcg(&mut seed));
+                let y = DVector::from_fn(m, |_, _| seed.uniform(-0.5, 0.5));
                 let a0 = j.transpose() * &j;
                 let b0 = j.transpose() * &y;
                 let mut a = a0.clone();
@@ -317,11 +313,11 @@ mod tests {
     /// The fast path solves SPD systems (residual check) and refuses a singular one.
     #[test]
     fn plain_cholesky_solves_spd_and_refuses_singular() {
-        let mut seed = 11u64;
+        let mut seed = SplitMix64::new(11);
         for n in 1..14 {
-            let j = DMatrix::from_fn(n + 3, n, |_, _| lcg(&mut seed));
+            let j = DMatrix::from_fn(n + 3, n, |_, _| seed.uniform(-0.5, 0.5));
             let a0 = j.transpose() * &j + DMatrix::identity(n, n) * 1e-3;
-            let b0 = DVector::from_fn(n, |_, _| lcg(&mut seed));
+            let b0 = DVector::from_fn(n, |_, _| seed.uniform(-0.5, 0.5));
             let (mut a, mut x) = (a0.clone(), b0.clone());
             assert!(cholesky_solve(&mut a, &mut x, 1e-14));
             assert!((&a0 * &x - &b0).amax() < 1e-10, "n {n}");

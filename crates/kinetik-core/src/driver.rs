@@ -1,0 +1,357 @@
+//! The one iteration driver every solver runs on, in the manner of argmin's `init` /
+//! `next_iter` / `terminate` split.
+//!
+//! A solver implements [`Method`]: how to start (frames and cost at the clamped start) and how
+//! to take one iteration. [`drive`] owns everything else, the same for every solver: the option
+//! and start checks, the first evaluation, the stopping tests ([`StopRule`]: cost, decrease,
+//! step, goal tolerance, iteration and time budgets), abandoning a stagnating attempt while
+//! restarts remain, the history, the evaluation counts ([`Counted`]) and the final report. The
+//! same loop ([`iterate`]) also runs solvers without a [`Problem`] (CCD on a black-box
+//! objective), through the smaller [`Iterate`] trait.
+//!
+//! The path of θ: `drive` checks `q0` and clamps it into [`Method::start_point`], the method
+//! computes the start's frames and cost, and each [`Method::next_iter`] moves its current point
+//! ([`Method::q`]); the report is finished from the evaluation at that point
+//! ([`Method::workspace`]), so no evaluation is repeated.
+
+use std::time::Instant;
+
+use crate::error::Result;
+use crate::kinematics::{Kinematics, check_q};
+use crate::options::SolverOptions;
+use crate::problem::{Problem, Workspace};
+use crate::report::{IterationRecord, SolveReport, Termination};
+use crate::restarts::{Stagnation, StagnationRule};
+use crate::solver::Attempt;
+
+/// A problem whose evaluations are counted: solvers evaluate through it, so that every solver's
+/// counts mean the same thing (a residual evaluation is one `r(θ)`, a Jacobian evaluation one
+/// `J(θ)`, whether or not FK ran for it).
+#[derive(Debug)]
+pub struct Counted<'a> {
+    problem: &'a Problem,
+    residuals: usize,
+    jacobians: usize,
+}
+
+impl<'a> Counted<'a> {
+    /// Counts from zero.
+    pub fn new(problem: &'a Problem) -> Self {
+        Counted { problem, residuals: 0, jacobians: 0 }
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &'a Problem {
+        self.problem
+    }
+
+    /// FK, `r` (and `J` if `with_jacobian`) at `q` into `ws`; returns f. Unchecked: the driver
+    /// checked the shapes once.
+    pub fn evaluate(&mut self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
+        self.residuals += 1;
+        self.jacobians += usize::from(with_jacobian);
+        self.problem.evaluate_unchecked(q, ws, with_jacobian)
+    }
+
+    /// `r` (and `J`) from the frames already in `ws`, which must be those of `q` (no FK).
+    pub fn evaluate_terms(&mut self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
+        self.residuals += 1;
+        self.jacobians += usize::from(with_jacobian);
+        self.problem.evaluate_terms_unchecked(q, ws, with_jacobian)
+    }
+
+    /// `J` at a point whose residual was evaluated (and counted) without it, from the frames in
+    /// `ws` (no FK): counted as a Jacobian evaluation only.
+    pub fn complete_jacobian(&mut self, q: &[f64], ws: &mut Workspace) {
+        self.jacobians += 1;
+        self.problem.evaluate_terms_unchecked(q, ws, true);
+    }
+
+    /// Counts `n` evaluations of f that a method made its own way (CCD's O(goals) substeps).
+    pub fn count_residuals(&mut self, n: usize) {
+        self.residuals += n;
+    }
+
+    /// Residual evaluations so far.
+    pub fn residual_evaluations(&self) -> usize {
+        self.residuals
+    }
+
+    /// Jacobian evaluations so far.
+    pub fn jacobian_evaluations(&self) -> usize {
+        self.jacobians
+    }
+}
+
+/// What one iteration did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Next {
+    /// Stop at the current point without an iteration (a stationary point:
+    /// [`Termination::GradientTolerance`]).
+    Stop(Termination),
+    /// The iteration ran; the current point is the new one (θ may not have moved: a CCD sweep
+    /// whose substeps were all rejected).
+    Moved(StepRecord),
+    /// The iteration found no acceptable step: stop at the current point,
+    /// [`Termination::Stalled`].
+    Stalled(StepRecord),
+}
+
+/// The figures of one iteration, for the stopping tests and the history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    /// f at the current point after the iteration.
+    pub cost: f64,
+    /// ‖Δθ‖ of the step taken (or tried, when stalled).
+    pub step_norm: f64,
+    /// Max-norm of the projected gradient at the point the step started from (NaN if unknown).
+    pub gradient_norm: f64,
+    /// The damping λ used (LM), else 0.
+    pub damping: f64,
+}
+
+/// A solver on a [`Problem`], driven by [`drive`]: it says how to start and how to take one
+/// iteration; the driver does the rest.
+pub trait Method {
+    /// A short, stable name (`"lm"`, `"ccd"`, ...).
+    fn name(&self) -> &'static str;
+
+    /// The shared options (iteration cap, tolerances, budget, history).
+    fn options(&self) -> &SolverOptions;
+
+    /// Checks the options (called at every solve).
+    fn validate(&self) -> Result<()>;
+
+    /// The solver's own rule for abandoning a stagnating attempt while restarts remain, used
+    /// where [`RestartOptions::stagnation`](crate::RestartOptions::stagnation) is `None`.
+    /// Default: never abandon.
+    fn stagnation(&self) -> StagnationRule {
+        StagnationRule::OFF
+    }
+
+    /// Sizes the scratch for `problem` (reallocating only when its shape changed) and checks it
+    /// fits ([`Problem::check`]); resets any per-attempt state.
+    fn prepare(&mut self, problem: &Problem) -> Result<()>;
+
+    /// The buffer the driver writes the checked start, clamped into the bounds, into.
+    fn start_point(&mut self) -> &mut Vec<f64>;
+
+    /// Makes that start the current point and computes its link frames (into
+    /// [`workspace`](Self::workspace)`.kinematics`), by FK or from frames the method kept.
+    fn start_frames(&mut self, problem: &Problem);
+
+    /// f at the current point from those frames, with `J` if `with_jacobian` (the driver asks
+    /// for it only when the goals are not already met there).
+    fn start_cost(&mut self, p: &mut Counted<'_>, with_jacobian: bool) -> f64;
+
+    /// One iteration from the current point, whose cost is `f`.
+    fn next_iter(&mut self, p: &mut Counted<'_>, f: f64) -> Next;
+
+    /// The current point.
+    fn q(&self) -> &[f64];
+
+    /// The evaluation (frames, r) at the current point.
+    fn workspace(&self) -> &Workspace;
+
+    /// Called once the attempt has ended and its report is written (GN and LM keep the frames,
+    /// so a solve that starts where this one ended skips its first FK).
+    fn end(&mut self, problem: &Problem) {
+        let _ = problem;
+    }
+}
+
+/// Runs `method` on `problem` from `q0` as one attempt, writing `report`: the solve every
+/// [`Method`] implements [`Solver`](crate::Solver) with.
+pub fn drive<M: Method + ?Sized>(
+    method: &mut M,
+    problem: &Problem,
+    q0: &[f64],
+    report: &mut SolveReport,
+    attempt: &Attempt,
+) -> Result<()> {
+    method.validate()?;
+    check_q(problem.rig(), q0)?;
+    method.prepare(problem)?;
+    report.reset(method.name());
+    let q = method.start_point();
+    q.clear();
+    q.extend_from_slice(q0);
+    problem.bounds().project(q);
+    method.start_frames(problem);
+    let options = method.options().clone(); // no heap data: no allocation
+    let stop = StopRule::new(&options, attempt.started);
+    // The goal test reads frames only, so it comes first: a start that already meets the goals
+    // (a tracker's next frame) needs no Jacobian.
+    let goals_met = stop.goals_met(problem, &method.workspace().kinematics);
+    let mut counted = Counted::new(problem);
+    let f0 = method.start_cost(&mut counted, !goals_met);
+    report.initial_cost = f0;
+    let (termination, iterations, f) = if !f0.is_finite() {
+        (Termination::NumericalFailure, 0, f0)
+    } else if f0 <= options.cost_tolerance {
+        (Termination::CostTolerance, 0, f0)
+    } else if goals_met {
+        (Termination::GoalTolerance, 0, f0)
+    } else {
+        let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
+        let history = options.record_history.then_some(&mut report.history);
+        let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
+        iterate(&mut driven, f0, &stop, &mut stagnation, history)
+    };
+    report.termination = termination;
+    report.iterations = iterations;
+    report.residual_evaluations = counted.residual_evaluations();
+    report.jacobian_evaluations = counted.jacobian_evaluations();
+    report.finish_evaluated(problem, method.q(), f, method.workspace(), attempt.started);
+    method.end(problem);
+    Ok(())
+}
+
+/// A [`Method`] seen as an [`Iterate`]: its goal test reads the method's frames.
+struct Driven<'a, 'p, M: ?Sized> {
+    method: &'a mut M,
+    counted: &'a mut Counted<'p>,
+    stop: &'a StopRule<'a>,
+    problem: &'p Problem,
+}
+
+impl<M: Method + ?Sized> Iterate for Driven<'_, '_, M> {
+    fn next_iter(&mut self, f: f64) -> Next {
+        self.method.next_iter(self.counted, f)
+    }
+
+    fn q(&self) -> &[f64] {
+        self.method.q()
+    }
+
+    fn goals_met(&self) -> bool {
+        self.stop.goals_met(self.problem, &self.method.workspace().kinematics)
+    }
+}
+
+/// What [`iterate`] runs: one iteration at a time, the current point, and the goal test.
+pub trait Iterate {
+    /// One iteration from the current point, whose cost is `f`.
+    fn next_iter(&mut self, f: f64) -> Next;
+
+    /// The current point.
+    fn q(&self) -> &[f64];
+
+    /// Whether the goal tolerance is set and met at the current point. Default: no goals.
+    fn goals_met(&self) -> bool {
+        false
+    }
+}
+
+/// The loop every solver runs: iterate from cost `f0` until a test of `stop` passes, the
+/// iteration stalls or fails, or `stagnation` fires; push one record per iteration to `history`
+/// if given. Returns why it stopped, the iterations run and the final cost.
+///
+/// After each iteration, in order: a non-finite cost stops with
+/// [`Termination::NumericalFailure`], then the goal tolerance, the cost, decrease and step tests,
+/// the iteration and time budgets, and the stagnation test.
+pub fn iterate(
+    it: &mut impl Iterate,
+    f0: f64,
+    stop: &StopRule<'_>,
+    stagnation: &mut Stagnation,
+    mut history: Option<&mut Vec<IterationRecord>>,
+) -> (Termination, usize, f64) {
+    let mut f = f0;
+    let mut iteration = 0;
+    stagnation.push(f);
+    let termination = loop {
+        let (record, stalled) = match it.next_iter(f) {
+            Next::Stop(t) => break t,
+            Next::Moved(r) => (r, false),
+            Next::Stalled(r) => (r, true),
+        };
+        iteration += 1;
+        let cost = if stalled { f } else { record.cost };
+        if let Some(h) = history.as_deref_mut() {
+            h.push(IterationRecord {
+                iteration,
+                cost,
+                cost_change: f - cost,
+                gradient_norm: record.gradient_norm,
+                step_norm: record.step_norm,
+                damping: record.damping,
+                accepted: !stalled && record.step_norm > 0.0,
+            });
+        }
+        if stalled {
+            break Termination::Stalled;
+        }
+        let before = f;
+        f = cost;
+        if !f.is_finite() {
+            break Termination::NumericalFailure;
+        }
+        if it.goals_met() {
+            break Termination::GoalTolerance;
+        }
+        let q_norm = it.q().iter().map(|x| x * x).sum::<f64>().sqrt();
+        if let Some(t) = stop.after_step(before, f, record.step_norm, q_norm, f64::NAN) {
+            break t;
+        }
+        if let Some(t) = stop.budget(iteration) {
+            break t;
+        }
+        if stagnation.push(f) {
+            break Termination::Stalled;
+        }
+    };
+    (termination, iteration, f)
+}
+
+/// Shared stopping tests, so all solvers apply the same [`SolverOptions`] in the same way.
+#[derive(Debug, Clone, Copy)]
+pub struct StopRule<'a> {
+    options: &'a SolverOptions,
+    started: Instant,
+}
+
+impl<'a> StopRule<'a> {
+    /// Starts the clock.
+    pub fn new(options: &'a SolverOptions, started: Instant) -> Self {
+        StopRule { options, started }
+    }
+
+    /// Tests made after an accepted iteration that moved f from `before` to `after` with a step
+    /// of norm `step` at a point of norm `q_norm`, and projected-gradient max-norm `grad`
+    /// (pass NaN if unknown). Returns the first test that passes.
+    pub fn after_step(&self, before: f64, after: f64, step: f64, q_norm: f64, grad: f64) -> Option<Termination> {
+        let o = self.options;
+        if after <= o.cost_tolerance {
+            return Some(Termination::CostTolerance);
+        }
+        if grad <= o.gradient_tolerance {
+            return Some(Termination::GradientTolerance);
+        }
+        if before - after <= o.cost_decrease_tolerance * before {
+            return Some(Termination::CostDecreaseTolerance);
+        }
+        if step <= o.step_tolerance * (q_norm + o.step_tolerance) {
+            return Some(Termination::StepTolerance);
+        }
+        None
+    }
+
+    /// Whether `goal_tolerance` is set and every goal is within it, for the frames in `k`.
+    pub fn goals_met(&self, problem: &Problem, k: &Kinematics) -> bool {
+        self.options.goal_tolerance.is_some_and(|t| problem.goals_within(k, t.position, t.rotation))
+    }
+
+    /// Budget tests made at the end of iteration `iteration` (from 1).
+    pub fn budget(&self, iteration: usize) -> Option<Termination> {
+        if iteration >= self.options.max_iterations {
+            return Some(Termination::MaxIterations);
+        }
+        if let Some(b) = self.options.time_budget
+            && self.started.elapsed() >= b
+        {
+            return Some(Termination::TimeBudget);
+        }
+        None
+    }
+}

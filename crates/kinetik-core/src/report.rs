@@ -1,0 +1,253 @@
+//! What a solve did: the [`SolveReport`] (modelled on Ceres' `Solver::Summary`), its
+//! [`Termination`] and the per-iteration [`IterationRecord`]s.
+
+use std::fmt::{self, Write as _};
+use std::time::{Duration, Instant};
+
+use crate::problem::{Problem, Workspace};
+use crate::terms::GoalError;
+
+/// Why a solve stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Termination {
+    /// Not yet run.
+    NotStarted,
+    /// `f(θ) ≤ cost_tolerance`: the goals are met (up to regularisation).
+    CostTolerance,
+    /// Every goal within [`SolverOptions::goal_tolerance`](crate::SolverOptions::goal_tolerance).
+    GoalTolerance,
+    /// The relative decrease of f over an iteration fell below `cost_decrease_tolerance`.
+    CostDecreaseTolerance,
+    /// The step fell below `step_tolerance`.
+    StepTolerance,
+    /// The projected gradient fell below `gradient_tolerance`: a (local or constrained) minimum.
+    GradientTolerance,
+    /// `max_iterations` reached.
+    MaxIterations,
+    /// `time_budget` used up.
+    TimeBudget,
+    /// No step could decrease f (e.g. damping hit its ceiling); θ is the best point found.
+    Stalled,
+    /// Evaluation produced NaN or inf; θ is the last finite point.
+    NumericalFailure,
+}
+
+impl Termination {
+    /// Whether the solver stopped because a convergence test passed (not a budget or failure).
+    pub fn converged(self) -> bool {
+        matches!(
+            self,
+            Termination::CostTolerance
+                | Termination::GoalTolerance
+                | Termination::CostDecreaseTolerance
+                | Termination::StepTolerance
+                | Termination::GradientTolerance
+        )
+    }
+
+    /// A human message.
+    pub fn message(self) -> &'static str {
+        match self {
+            Termination::NotStarted => "not started",
+            Termination::CostTolerance => "cost below tolerance",
+            Termination::GoalTolerance => "every goal within the goal tolerance",
+            Termination::CostDecreaseTolerance => "relative cost decrease below tolerance",
+            Termination::StepTolerance => "step below tolerance",
+            Termination::GradientTolerance => "gradient below tolerance",
+            Termination::MaxIterations => "maximum iterations reached",
+            Termination::TimeBudget => "time budget used up",
+            Termination::Stalled => "no decreasing step found",
+            Termination::NumericalFailure => "non-finite value in evaluation",
+        }
+    }
+}
+
+impl fmt::Display for Termination {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.message())
+    }
+}
+
+/// One iteration of a solve, for convergence plots (Ceres' `IterationSummary`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct IterationRecord {
+    /// Iteration number, from 1.
+    pub iteration: usize,
+    /// f after the iteration.
+    pub cost: f64,
+    /// Decrease of f over the iteration (≥ 0 for an accepted step).
+    pub cost_change: f64,
+    /// Max-norm of the projected gradient at the new point (NaN if the solver does not compute it).
+    pub gradient_norm: f64,
+    /// ‖Δθ‖ of the step tried.
+    pub step_norm: f64,
+    /// Damping λ (LM) or 0.
+    pub damping: f64,
+    /// Whether the step was accepted.
+    pub accepted: bool,
+}
+
+/// What a solve did, modelled on Ceres' `Solver::Summary`.
+///
+/// Reuse one report across solves with [`Solver::solve_into`](crate::Solver::solve_into): its vectors keep their capacity,
+/// so a warm solve allocates nothing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolveReport {
+    /// Name of the solver that produced it.
+    pub solver: &'static str,
+    /// Why it stopped.
+    pub termination: Termination,
+    /// f(θ₀) (after clamping θ₀ into the bounds).
+    pub initial_cost: f64,
+    /// f(θ) at the returned θ.
+    pub final_cost: f64,
+    /// Iterations run (sweeps for CCD).
+    pub iterations: usize,
+    /// Residual (cost) evaluations.
+    pub residual_evaluations: usize,
+    /// Jacobian evaluations.
+    pub jacobian_evaluations: usize,
+    /// Restarts used (0 unless the solver restarts).
+    pub restarts: usize,
+    /// Wall time of the solve.
+    pub elapsed: Duration,
+    /// The solution θ, always finite and within the problem's bounds.
+    pub q: Vec<f64>,
+    /// Per-goal errors at θ, in goal order.
+    pub goal_errors: Vec<GoalError>,
+    /// Per-iteration records, if `record_history` was set.
+    pub history: Vec<IterationRecord>,
+}
+
+impl Default for SolveReport {
+    fn default() -> Self {
+        SolveReport {
+            solver: "",
+            termination: Termination::NotStarted,
+            initial_cost: f64::NAN,
+            final_cost: f64::NAN,
+            iterations: 0,
+            residual_evaluations: 0,
+            jacobian_evaluations: 0,
+            restarts: 0,
+            elapsed: Duration::ZERO,
+            q: Vec::new(),
+            goal_errors: Vec::new(),
+            history: Vec::new(),
+        }
+    }
+}
+
+impl SolveReport {
+    /// Clears counters and vectors (keeping capacity) for a new solve by `solver`.
+    pub fn reset(&mut self, solver: &'static str) {
+        self.solver = solver;
+        self.termination = Termination::NotStarted;
+        self.initial_cost = f64::NAN;
+        self.final_cost = f64::NAN;
+        self.iterations = 0;
+        self.residual_evaluations = 0;
+        self.jacobian_evaluations = 0;
+        self.restarts = 0;
+        self.elapsed = Duration::ZERO;
+        self.q.clear();
+        self.goal_errors.clear();
+        self.history.clear();
+    }
+
+    /// Largest position error over the goals (m).
+    pub fn max_position_error(&self) -> f64 {
+        self.goal_errors.iter().map(|e| e.position).fold(0.0, f64::max)
+    }
+
+    /// Largest rotation error over the goals (rad).
+    pub fn max_rotation_error(&self) -> f64 {
+        self.goal_errors.iter().map(|e| e.rotation).fold(0.0, f64::max)
+    }
+
+    /// Whether every goal is within `pos_tol` metres and `rot_tol` radians.
+    pub fn goals_met(&self, pos_tol: f64, rot_tol: f64) -> bool {
+        self.max_position_error() <= pos_tol && self.max_rotation_error() <= rot_tol
+    }
+
+    /// One line, like Ceres' `BriefReport()`.
+    pub fn brief(&self) -> String {
+        format!(
+            "{}: {} after {} iterations, cost {:.3e} -> {:.3e}, max errors {:.2e} m / {:.2e} rad, {:?}",
+            self.solver,
+            self.termination,
+            self.iterations,
+            self.initial_cost,
+            self.final_cost,
+            self.max_position_error(),
+            self.max_rotation_error(),
+            self.elapsed
+        )
+    }
+
+    /// A multi-line report with the history, like Ceres' `FullReport()`.
+    pub fn full(&self) -> String {
+        let mut s = self.brief();
+        let _ = write!(
+            s,
+            "\n  evaluations: {} residual, {} jacobian; restarts {}",
+            self.residual_evaluations, self.jacobian_evaluations, self.restarts
+        );
+        for (i, e) in self.goal_errors.iter().enumerate() {
+            let _ = write!(s, "\n  goal {i}: {:.3e} m, {:.3e} rad", e.position, e.rotation);
+        }
+        if !self.history.is_empty() {
+            s.push_str("\n  iter        cost      change   |grad|     |step|    damping  accepted");
+            for h in &self.history {
+                let _ = write!(
+                    s,
+                    "\n  {:4} {:11.4e} {:11.4e} {:9.2e} {:10.2e} {:10.2e}  {}",
+                    h.iteration, h.cost, h.cost_change, h.gradient_norm, h.step_norm, h.damping, h.accepted
+                );
+            }
+        }
+        s
+    }
+
+    /// Fills `q`, `final_cost`, `goal_errors` and `elapsed` at the end of a solve: the one place
+    /// every solver finishes through, so reports are comparable. Runs one FK and one cost
+    /// evaluation at `q` (counted).
+    pub fn finish(&mut self, problem: &Problem, q: &[f64], ws: &mut Workspace, started: Instant) {
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.final_cost = problem.evaluate_unchecked(q, ws, false);
+        self.residual_evaluations += 1;
+        problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
+        self.elapsed = started.elapsed();
+    }
+
+    /// Like [`finish`](Self::finish) when `ws` already holds the evaluation at `q` with cost `f`
+    /// (the accepted point of a least-squares solver): no evaluation is repeated.
+    pub fn finish_evaluated(&mut self, problem: &Problem, q: &[f64], f: f64, ws: &Workspace, started: Instant) {
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.final_cost = f;
+        problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
+        self.elapsed = started.elapsed();
+    }
+
+    /// [`finish`](Self::finish), but never with a point worse than `start` (the clamped start,
+    /// whose cost is `initial_cost`): if `q` costs more, the report returns `start` and says
+    /// [`Termination::Stalled`]. For backends whose own iterate is clamped into the bounds after
+    /// the fact, which can cost more than where they began.
+    pub fn finish_no_worse(
+        &mut self,
+        problem: &Problem,
+        q: &[f64],
+        start: &[f64],
+        ws: &mut Workspace,
+        started: Instant,
+    ) {
+        self.finish(problem, q, ws, started);
+        if self.final_cost.is_nan() || self.final_cost > self.initial_cost {
+            self.termination = Termination::Stalled;
+            self.finish(problem, start, ws, started);
+        }
+    }
+}

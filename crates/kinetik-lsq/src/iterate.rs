@@ -1,0 +1,258 @@
+//! The bounded least-squares iteration: [`LeastSquares`] runs any [`StepRule`] (Gauss-Newton,
+//! Levenberg-Marquardt) on kinetik's [driver](kinetik_core::driver).
+//!
+//! Each iteration completes the Jacobian at the current point if it was accepted without one,
+//! forms `g = Jᵀr`, marks the active set and tests the projected gradient; the step rule then
+//! finds an accepted trial (or none), and the trial becomes the current point.
+
+use std::sync::Arc;
+
+use kinetik_core::driver::{Counted, Method, Next, StepRecord, drive};
+use kinetik_core::{
+    Attempt, Problem, Result, Rig, SolveReport, Solver, SolverOptions, StagnationRule, Termination, Workspace,
+};
+
+use crate::normal::NormalEquations;
+
+/// Everything a bounded least-squares solver needs between iterations: two evaluation
+/// workspaces (current point and trial point, swapped on acceptance, so an accepted trial's
+/// frames are never recomputed), the normal equations, and θ buffers.
+///
+/// Trials are evaluated without their Jacobian ([`evaluate_trial`](Self::evaluate_trial)): a
+/// rejected trial never needs it, nor does the last accepted one when the solve stops there
+/// (in tracking, one step per frame, that is every other Jacobian). The iteration completes `J`
+/// from the kept frames, without FK, only when it takes another step.
+#[derive(Debug, Clone)]
+pub struct LsqBuffers {
+    /// Evaluation at the current point.
+    pub ws: Workspace,
+    /// Evaluation at the trial point.
+    pub trial_ws: Workspace,
+    /// Normal equations at the current point.
+    pub ne: NormalEquations,
+    /// Current θ.
+    pub q: Vec<f64>,
+    /// Trial θ.
+    pub trial: Vec<f64>,
+    /// Whether `ws` holds the Jacobian at `q` (else only r and the frames).
+    ws_has_jacobian: bool,
+    /// The rig whose frames at `q` are in `ws`, if they are: set when an attempt ends, so the
+    /// next solve from that same θ (a tracker's next frame) skips its first FK. Holding the
+    /// `Arc` makes pointer equality a sound identity test (the rig is immutable).
+    frames_of: Option<Arc<Rig>>,
+    /// Whether `frames_of` and `q` still describe `ws`'s frames.
+    frames_valid: bool,
+    /// Residual rows the buffers were made for.
+    rows: usize,
+}
+
+impl LsqBuffers {
+    /// Buffers sized for `p`.
+    pub fn new(p: &Problem) -> Self {
+        let n = p.dof();
+        LsqBuffers {
+            ws: p.workspace(),
+            trial_ws: p.workspace(),
+            ne: NormalEquations::with_residuals(n, p.residual_dim()),
+            q: Vec::with_capacity(n),
+            trial: vec![0.0; n],
+            ws_has_jacobian: false,
+            frames_of: None,
+            frames_valid: false,
+            rows: p.residual_dim(),
+        }
+    }
+
+    /// Accepts the trial point: swaps it (and its evaluation) in as the current one.
+    pub fn accept(&mut self) {
+        std::mem::swap(&mut self.ws, &mut self.trial_ws);
+        std::mem::swap(&mut self.q, &mut self.trial);
+        self.ws_has_jacobian = false;
+    }
+
+    /// Evaluates the residual at `trial` into `trial_ws` (FK and r, no Jacobian), counted, and
+    /// returns its cost.
+    pub fn evaluate_trial(&mut self, p: &mut Counted<'_>) -> f64 {
+        p.evaluate(&self.trial, &mut self.trial_ws, false)
+    }
+
+    /// `‖trial − q‖`.
+    pub fn step_norm(&self) -> f64 {
+        self.q.iter().zip(&self.trial).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt()
+    }
+
+    fn frames_of_rig(&self, problem: &Problem) -> bool {
+        self.frames_of.as_ref().is_some_and(|r| Arc::ptr_eq(r, problem.rig_arc()))
+    }
+
+    fn fits(&self, problem: &Problem) -> bool {
+        self.rows == problem.residual_dim()
+            && self.ne.dim() == problem.dof()
+            && problem.check(&self.trial, &self.ws).is_ok()
+    }
+}
+
+/// A rule for the trial step of a bounded least-squares iteration: Gauss-Newton's line search,
+/// Levenberg-Marquardt's damping. Implemented by the solvers' options types, so that
+/// `LeastSquares<Options>` is the solver.
+pub trait StepRule {
+    /// State carried from one iteration to the next within an attempt (LM's λ), reset at each
+    /// attempt's start.
+    type State: Default + Clone + std::fmt::Debug;
+
+    /// The solver's name, for reports.
+    fn name(&self) -> &'static str;
+
+    /// The shared options.
+    fn solver_options(&self) -> &SolverOptions;
+
+    /// Checks every option.
+    fn validate(&self) -> Result<()>;
+
+    /// The measured rule for abandoning a stagnating attempt while restarts remain.
+    fn stagnation(&self) -> StagnationRule;
+
+    /// One trial from the current point (cost `f`): `b.ne` holds `g` and the active set there
+    /// (call [`NormalEquations::assemble_hessian`] or [`NormalEquations::assemble_dual`] for the
+    /// system). The rule leaves its last trial point in `b.trial`, evaluated into `b.trial_ws`
+    /// by [`LsqBuffers::evaluate_trial`], and returns that trial's cost if it is accepted, with
+    /// the damping used (for the history).
+    fn trial(&self, state: &mut Self::State, b: &mut LsqBuffers, f: f64, p: &mut Counted<'_>) -> (Option<f64>, f64);
+}
+
+/// A bounded least-squares solver with step rule `R`: `kinetik_gauss_newton::GaussNewton` is
+/// `LeastSquares<GaussNewtonOptions>`, `kinetik_lm::LevenbergMarquardt` is
+/// `LeastSquares<LmOptions>`. Owns its scratch; reuse it across solves (no allocation after the
+/// first solve of a given problem shape).
+#[derive(Debug, Clone, Default)]
+pub struct LeastSquares<R: StepRule> {
+    /// Options (the step rule), read at every solve.
+    pub options: R,
+    state: R::State,
+    buffers: Option<LsqBuffers>,
+}
+
+impl<R: StepRule> LeastSquares<R> {
+    /// A solver with the given options.
+    pub fn new(options: R) -> Self {
+        LeastSquares { options, state: R::State::default(), buffers: None }
+    }
+
+    fn b(&self) -> &LsqBuffers {
+        self.buffers.as_ref().expect("prepare made the buffers")
+    }
+
+    fn b_mut(&mut self) -> &mut LsqBuffers {
+        self.buffers.as_mut().expect("prepare made the buffers")
+    }
+}
+
+impl<R: StepRule> Method for LeastSquares<R> {
+    fn name(&self) -> &'static str {
+        self.options.name()
+    }
+
+    fn options(&self) -> &SolverOptions {
+        self.options.solver_options()
+    }
+
+    fn validate(&self) -> Result<()> {
+        self.options.validate()
+    }
+
+    fn stagnation(&self) -> StagnationRule {
+        self.options.stagnation()
+    }
+
+    fn prepare(&mut self, problem: &Problem) -> Result<()> {
+        if !self.buffers.as_ref().is_some_and(|b| b.fits(problem)) {
+            let b = LsqBuffers::new(problem);
+            problem.check(&b.trial, &b.ws)?;
+            self.buffers = Some(b);
+        }
+        self.state = R::State::default();
+        Ok(())
+    }
+
+    fn start_point(&mut self) -> &mut Vec<f64> {
+        &mut self.b_mut().trial
+    }
+
+    fn start_frames(&mut self, problem: &Problem) {
+        let b = self.b_mut();
+        // A start where the last attempt ended (tracking: θ_old) still has its frames in `ws`.
+        let same_frames = std::mem::take(&mut b.frames_valid) && b.frames_of_rig(problem) && b.q == b.trial;
+        std::mem::swap(&mut b.q, &mut b.trial);
+        b.trial.resize(b.q.len(), 0.0); // within its capacity: no allocation
+        if !same_frames {
+            b.ws.kinematics.update_unchecked(problem.rig(), &b.q);
+        }
+    }
+
+    fn start_cost(&mut self, p: &mut Counted<'_>, with_jacobian: bool) -> f64 {
+        let b = self.b_mut();
+        b.ws_has_jacobian = with_jacobian;
+        p.evaluate_terms(&b.q, &mut b.ws, with_jacobian)
+    }
+
+    fn next_iter(&mut self, p: &mut Counted<'_>, f: f64) -> Next {
+        let gradient_tolerance = self.options.solver_options().gradient_tolerance;
+        let LeastSquares { options, state, buffers } = self;
+        let b = buffers.as_mut().expect("prepare made the buffers");
+        if !b.ws_has_jacobian {
+            p.complete_jacobian(&b.q, &mut b.ws);
+            b.ws_has_jacobian = true;
+        }
+        // g only: the step rule forms JᵀJ itself if it needs it (the dual form does not).
+        b.ne.assemble_gradient(&b.ws);
+        let pg = b.ne.update_active_set(&b.q, p.problem().bounds());
+        if pg <= gradient_tolerance {
+            return Next::Stop(Termination::GradientTolerance);
+        }
+        let (accepted, damping) = options.trial(state, b, f, p);
+        let step_norm = b.step_norm();
+        match accepted {
+            Some(cost) => {
+                b.accept();
+                Next::Moved(StepRecord { cost, step_norm, gradient_norm: pg, damping })
+            }
+            None => Next::Stalled(StepRecord { cost: f, step_norm, gradient_norm: pg, damping }),
+        }
+    }
+
+    fn q(&self) -> &[f64] {
+        &self.b().q
+    }
+
+    fn workspace(&self) -> &Workspace {
+        &self.b().ws
+    }
+
+    fn end(&mut self, problem: &Problem) {
+        let b = self.b_mut();
+        if !b.frames_of_rig(problem) {
+            b.frames_of = Some(problem.rig_arc().clone());
+        }
+        b.frames_valid = true;
+    }
+}
+
+impl<R: StepRule> Solver for LeastSquares<R> {
+    fn name(&self) -> &'static str {
+        self.options.name()
+    }
+
+    fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
+        drive(self, problem, q0, report, &Attempt::single())
+    }
+
+    fn solve_attempt(
+        &mut self,
+        problem: &Problem,
+        q0: &[f64],
+        report: &mut SolveReport,
+        attempt: &Attempt,
+    ) -> Result<()> {
+        drive(self, problem, q0, report, attempt)
+    }
+}

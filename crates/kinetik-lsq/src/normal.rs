@@ -1,0 +1,382 @@
+//! The normal equations `JᵀJ s = −Jᵀr` of the linearised residual, and the dual (m×m) form.
+//!
+//! At θ with residual r and Jacobian J, the local model is `f(θ + s) ≈ ‖r + J s‖²`, whose
+//! minimiser solves `(JᵀJ) s = −Jᵀr`. With bounds, parameters sitting on a bound whose gradient
+//! pushes them outwards form the *active set*: they are held at the bound (their rows and columns
+//! eliminated) and the step is computed for the free ones — the projected-Newton scheme of
+//! Bertsekas (1982) on the Gauss-Newton Hessian. A free parameter whose step would cross a bound
+//! is then *pinned* onto it and the others re-solved given that move
+//! ([`NormalEquations::solve_in_box`]), so the step stays in the box and is the model's minimiser
+//! on the face it reaches; the maths is in `docs/design.md` ("Bounded steps").
+
+use kinetik_core::Workspace;
+use kinetik_core::nalgebra::{DMatrix, DVector};
+
+use crate::linalg::{cholesky_solve, dot4 as dot};
+
+/// Scratch for one bounded step: `A = JᵀJ`, `g = Jᵀr`, the damped system and the step.
+#[derive(Debug, Clone)]
+pub struct NormalEquations {
+    /// `JᵀJ` at the current point.
+    pub a: DMatrix<f64>,
+    /// `Jᵀr` at the current point (half the gradient of f).
+    pub g: DVector<f64>,
+    /// The step of the last [`solve`](Self::solve).
+    pub step: DVector<f64>,
+    /// `active[i]`: parameter i is held at its bound for this step.
+    pub active: Vec<bool>,
+    /// `pinned[i]`: parameter i moves exactly onto a bound it would otherwise cross, by
+    /// `pinned_step[i]` (see [`solve_in_box`](Self::solve_in_box)).
+    pub(crate) pinned: Vec<bool>,
+    pub(crate) pinned_step: Vec<f64>,
+    pub(crate) h: DMatrix<f64>,
+    pub(crate) perm: Vec<usize>,
+    /// `J Jᵀ` over all columns (lower triangle, by [`assemble_dual`](Self::assemble_dual)), the
+    /// m×m system of the dual form (see [`solve_dual`](Self::solve_dual)), and its right side.
+    pub(crate) k_all: DMatrix<f64>,
+    pub(crate) k: DMatrix<f64>,
+    pub(crate) y: DVector<f64>,
+}
+
+impl NormalEquations {
+    /// Buffers for n parameters.
+    pub fn new(n: usize) -> Self {
+        Self::with_residuals(n, 0)
+    }
+
+    /// Buffers for n parameters and m residuals (m > 0 enables [`solve_dual`](Self::solve_dual)).
+    pub fn with_residuals(n: usize, m: usize) -> Self {
+        NormalEquations {
+            a: DMatrix::zeros(n, n),
+            g: DVector::zeros(n),
+            step: DVector::zeros(n),
+            active: vec![false; n],
+            pinned: vec![false; n],
+            pinned_step: vec![0.0; n],
+            h: DMatrix::zeros(n, n),
+            perm: vec![0; n],
+            k_all: DMatrix::zeros(m, m),
+            k: DMatrix::zeros(m, m),
+            y: DVector::zeros(m),
+        }
+    }
+
+    /// Whether the dual form is available and cheaper: fewer than half as many residuals as
+    /// parameters (the threshold measured in docs/design.md, "Dual form").
+    pub fn dual_pays(&self) -> bool {
+        let m = self.y.len();
+        m > 0 && 2 * m < self.dim()
+    }
+
+    /// Number of parameters these buffers are for.
+    pub fn dim(&self) -> usize {
+        self.g.len()
+    }
+
+    /// Forms `A = JᵀJ` and `g = Jᵀr` from an evaluation with Jacobian.
+    pub fn assemble(&mut self, ws: &Workspace) {
+        self.assemble_gradient(ws);
+        self.assemble_hessian(ws);
+    }
+
+    /// Forms `g = Jᵀr` only (what the active set and the gradient test need).
+    pub fn assemble_gradient(&mut self, ws: &Workspace) {
+        let (j, r) = (ws.jacobian(), ws.residual());
+        let m = j.nrows();
+        let (js, rs) = (j.as_slice(), r.as_slice());
+        let structure = ws.structure();
+        let g = self.g.as_mut_slice();
+        match g.len() {
+            1 => gradient_by_rows(js, rs, m, 1, structure, g),
+            2 => gradient_by_rows(js, rs, m, 2, structure, g),
+            3 => gradient_by_rows(js, rs, m, 3, structure, g),
+            4 => gradient_by_rows(js, rs, m, 4, structure, g),
+            5 => gradient_by_rows(js, rs, m, 5, structure, g),
+            6 => gradient_by_rows(js, rs, m, 6, structure, g),
+            7 => gradient_by_rows(js, rs, m, 7, structure, g),
+            8 => gradient_by_rows(js, rs, m, 8, structure, g),
+            _ => self.gradient_by_columns(ws),
+        }
+    }
+
+    fn gradient_by_columns(&mut self, ws: &Workspace) {
+        let (j, r) = (ws.jacobian(), ws.residual());
+        let m = j.nrows();
+        let (js, rs) = (j.as_slice(), r.as_slice());
+        let structure = ws.structure();
+        for i in 0..j.ncols() {
+            let col = &js[i * m..(i + 1) * m];
+            let mut v = 0.0;
+            for &(a, b) in structure.dense_ranges() {
+                v += dot(&col[a..b], &rs[a..b]);
+            }
+            for &d in structure.diagonal_blocks() {
+                v += col[d + i] * rs[d + i];
+            }
+            self.g[i] = v;
+        }
+    }
+
+    /// Forms `A = JᵀJ` (for [`solve`](Self::solve) and [`predicted_decrease`](Self::predicted_decrease)).
+    pub fn assemble_hessian(&mut self, ws: &Workspace) {
+        let (m, n) = (ws.jacobian().nrows(), ws.jacobian().ncols());
+        // Up to 8 parameters, n as a constant: rank-one updates row by row, fully unrolled
+        // (faster than column dot products: docs/design.md, "Cost of an iteration").
+        let (js, a, st) = (ws.jacobian().as_slice(), self.a.as_mut_slice(), ws.structure());
+        match n {
+            1 => hessian_by_rows(js, m, 1, st, a),
+            2 => hessian_by_rows(js, m, 2, st, a),
+            3 => hessian_by_rows(js, m, 3, st, a),
+            4 => hessian_by_rows(js, m, 4, st, a),
+            5 => hessian_by_rows(js, m, 5, st, a),
+            6 => hessian_by_rows(js, m, 6, st, a),
+            7 => hessian_by_rows(js, m, 7, st, a),
+            8 => hessian_by_rows(js, m, 8, st, a),
+            _ => self.hessian_by_columns(ws),
+        }
+    }
+
+    fn hessian_by_columns(&mut self, ws: &Workspace) {
+        let j = ws.jacobian();
+        let (m, n) = (j.nrows(), j.ncols());
+        // Columns of J are contiguous: A[i][k] = colᵢ·colₖ over the dense rows, computed once per
+        // pair (A is symmetric); the diagonal blocks add to the diagonal only.
+        let js = j.as_slice();
+        let structure = ws.structure();
+        for i in 0..n {
+            let ci = &js[i * m..(i + 1) * m];
+            for k in i..n {
+                let ck = &js[k * m..(k + 1) * m];
+                let mut v = 0.0;
+                for &(a, b) in structure.dense_ranges() {
+                    v += dot(&ci[a..b], &ck[a..b]);
+                }
+                self.a[(i, k)] = v;
+                self.a[(k, i)] = v;
+            }
+            for &d in structure.diagonal_blocks() {
+                self.a[(i, i)] += ci[d + i] * ci[d + i];
+            }
+        }
+    }
+
+    /// Forms `J Jᵀ` (m×m) over all columns, for [`solve_dual`](Self::solve_dual): once per
+    /// iteration, as [`assemble_hessian`](Self::assemble_hessian) is for the primal form.
+    pub fn assemble_dual(&mut self, ws: &Workspace) {
+        let j = ws.jacobian();
+        let (m, n) = (j.nrows(), j.ncols());
+        let (js, k) = (j.as_slice(), self.k_all.as_mut_slice());
+        k.fill(0.0);
+        for c in 0..n {
+            add_outer_lower(k, &js[c * m..(c + 1) * m], 1.0);
+        }
+    }
+
+    /// The same step as [`solve`](Self::solve) with `damping = λ` (D = I), computed in the dual
+    /// form `s_F = J_Fᵀ y`, `(J_F J_Fᵀ + λI) y = −r − J_P s_P`, where `J_F` is J without the
+    /// active and pinned columns and `J_P s_P` the pinned moves: an m×m system instead of n×n,
+    /// cheaper whenever m < n (a 29-DOF humanoid with four position goals: 12 × 12 instead of
+    /// 29 × 29). The two are equal by the push-through identity `(JᵀJ + λI)⁻¹Jᵀ = Jᵀ(JJᵀ + λI)⁻¹`
+    /// (derivation in docs/design.md). `J_F J_Fᵀ` is [`assemble_dual`](Self::assemble_dual)'s
+    /// `J Jᵀ` less the fixed columns' outer products (or summed afresh when most columns are
+    /// fixed), so a new λ or a new pin costs an m×m factorisation, not a new product. Returns
+    /// `false` when the m×m system is not numerically positive definite (λ = 0 at a singular
+    /// pose); the caller then uses the primal [`solve`](Self::solve), whose pivoted fallback
+    /// handles it.
+    pub fn solve_dual(&mut self, ws: &Workspace, lambda: f64, rel_tol: f64) -> bool {
+        let (j, r) = (ws.jacobian(), ws.residual());
+        let (m, n) = (j.nrows(), j.ncols());
+        debug_assert_eq!(self.y.len(), m);
+        let js = j.as_slice();
+        let fixed = |c: usize| self.active[c] || self.pinned[c];
+        let n_fixed = (0..n).filter(|&c| fixed(c)).count();
+        let k = self.k.as_mut_slice();
+        if 2 * n_fixed <= n {
+            k.copy_from_slice(self.k_all.as_slice());
+            for c in (0..n).filter(|&c| fixed(c)) {
+                add_outer_lower(k, &js[c * m..(c + 1) * m], -1.0);
+            }
+        } else {
+            k.fill(0.0);
+            for c in (0..n).filter(|&c| !fixed(c)) {
+                add_outer_lower(k, &js[c * m..(c + 1) * m], 1.0);
+            }
+        }
+        for b in 0..m {
+            k[b + b * m] += lambda;
+            for a in b + 1..m {
+                k[b + a * m] = k[a + b * m];
+            }
+        }
+        // Pinned columns move by their fixed step: the free ones then see r + J_P s_P.
+        for (b, y) in self.y.iter_mut().enumerate() {
+            *y = -r[b];
+        }
+        for c in (0..n).filter(|&c| self.pinned[c]) {
+            for (y, &jc) in self.y.iter_mut().zip(&js[c * m..(c + 1) * m]) {
+                *y -= jc * self.pinned_step[c];
+            }
+        }
+        if !cholesky_solve(&mut self.k, &mut self.y, rel_tol) {
+            return false;
+        }
+        let ys = self.y.as_slice();
+        for c in 0..n {
+            self.step[c] = if self.pinned[c] {
+                self.pinned_step[c]
+            } else if self.active[c] {
+                0.0
+            } else {
+                dot(&js[c * m..(c + 1) * m], ys)
+            };
+        }
+        true
+    }
+
+    /// The model's predicted decrease for a step s from the Jacobian itself:
+    /// `‖r‖² − ‖r + J s‖² = −2gᵀs − ‖J s‖²` (no `A` needed, for the dual form).
+    pub fn predicted_decrease_from(&self, ws: &Workspace, s: &[f64]) -> f64 {
+        let j = ws.jacobian();
+        let m = j.nrows();
+        let js = j.as_slice();
+        let mut jss = 0.0;
+        for a in 0..m {
+            let v: f64 = s.iter().enumerate().map(|(c, sc)| js[c * m + a] * sc).sum();
+            jss += v * v;
+        }
+        -2.0 * self.g_dot(s) - jss
+    }
+
+    /// The model's predicted decrease of f for a step s: `‖r‖² − ‖r + J s‖² = −2gᵀs − sᵀAs`.
+    pub fn predicted_decrease(&self, s: &[f64]) -> f64 {
+        let n = self.dim();
+        let mut gs = 0.0;
+        let mut sas = 0.0;
+        for i in 0..n {
+            gs += self.g[i] * s[i];
+            let row: f64 = s.iter().enumerate().map(|(j, sj)| self.a[(i, j)] * sj).sum();
+            sas += s[i] * row;
+        }
+        -2.0 * gs - sas
+    }
+
+    /// `gᵀs` (half the directional derivative of f along s).
+    pub fn g_dot(&self, s: &[f64]) -> f64 {
+        self.g.iter().zip(s).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// `k += sign · col colᵀ` on the lower triangle of the column-major m×m `k` (m = `col.len()`).
+#[inline]
+fn add_outer_lower(k: &mut [f64], col: &[f64], sign: f64) {
+    let m = col.len();
+    for (b, &cb) in col.iter().enumerate() {
+        if cb == 0.0 {
+            continue;
+        }
+        let w = sign * cb;
+        for (kab, &ca) in k[b * m + b..(b + 1) * m].iter_mut().zip(&col[b..]) {
+            *kab += ca * w;
+        }
+    }
+}
+
+/// `a = JᵀJ` (n×n, column-major) for n ≤ 8 from the column-major m×n `js`: a sum of rank-one
+/// updates over the dense rows (upper triangle, then mirrored) plus the diagonal blocks.
+#[inline(always)]
+fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructure, a: &mut [f64]) {
+    let (js, a) = (&js[..m * n], &mut a[..n * n]);
+    a.fill(0.0);
+    let mut row = [0.0f64; 8];
+    for &(s, e) in st.dense_ranges() {
+        for r in s..e {
+            for (i, x) in row[..n].iter_mut().enumerate() {
+                *x = js[r + i * m];
+            }
+            for k in 0..n {
+                for i in 0..=k {
+                    a[i + k * n] += row[i] * row[k];
+                }
+            }
+        }
+    }
+    for i in 0..n {
+        for &d in st.diagonal_blocks() {
+            let x = js[d + i + i * m];
+            a[i + i * n] += x * x;
+        }
+        for k in i + 1..n {
+            a[k + i * n] = a[i + k * n];
+        }
+    }
+}
+
+/// `g = Jᵀr` for n ≤ 8, like [`hessian_by_rows`]: row by row over the dense rows, then the
+/// diagonal blocks.
+#[inline(always)]
+fn gradient_by_rows(js: &[f64], rs: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructure, g: &mut [f64]) {
+    let (js, rs, g) = (&js[..m * n], &rs[..m], &mut g[..n]);
+    g.fill(0.0);
+    for &(s, e) in st.dense_ranges() {
+        for r in s..e {
+            let x = rs[r];
+            for (i, gi) in g.iter_mut().enumerate() {
+                *gi += js[r + i * m] * x;
+            }
+        }
+    }
+    for &d in st.diagonal_blocks() {
+        for (i, gi) in g.iter_mut().enumerate() {
+            *gi += js[d + i + i * m] * rs[d + i];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinetik_core::nalgebra::{Isometry3, Point3};
+    use kinetik_core::sampling::SplitMix64;
+    use kinetik_core::{Goal, LinkId, Problem, rigs};
+
+    /// The dual step equals the primal step (independent: the primal solves (JᵀJ + λI) s = −Jᵀr
+    /// directly), with and without active parameters, on a 9-parameter chain with 3, 6 and 9
+    /// goal rows at random configurations.
+    #[test]
+    fn dual_and_primal_steps_agree() {
+        let rig = rigs::serial_chain(9, 0.1, false).unwrap();
+        let mut rng = SplitMix64::new(3);
+        for goals in 1..=3usize {
+            let mut p = Problem::new(rig.clone());
+            for g in 0..goals {
+                let link = LinkId::new(rig.link_count() - 1 - 2 * g);
+                match g {
+                    1 => p.add_goal(Goal::pose(link, Isometry3::translation(0.1, 0.2, 0.3))).unwrap(),
+                    _ => p.add_goal(Goal::position(link, Point3::new(0.3, -0.2, 0.4))).unwrap(),
+                };
+            }
+            let m = p.residual_dim();
+            let mut ws = p.workspace();
+            for lambda in [1e-6, 1e-2, 1.0] {
+                for with_active in [false, true] {
+                    let q: Vec<f64> = (0..9).map(|_| rng.uniform(-2.0, 2.0)).collect();
+                    p.evaluate(&q, &mut ws, true).unwrap();
+                    let mut ne = NormalEquations::with_residuals(9, m);
+                    ne.assemble(&ws);
+                    for i in 0..9 {
+                        ne.active[i] = with_active && i % 4 == 1;
+                    }
+                    ne.solve(|_, _| lambda, 1e-14);
+                    let primal = ne.step.clone();
+                    ne.assemble_dual(&ws);
+                    assert!(ne.solve_dual(&ws, lambda, 1e-14));
+                    let d = (&primal - &ne.step).amax();
+                    assert!(d < 1e-9 * primal.amax().max(1.0), "m {m} λ {lambda}: {d}");
+                    let pred_a = ne.predicted_decrease(ne.step.as_slice());
+                    let pred_j = ne.predicted_decrease_from(&ws, ne.step.as_slice());
+                    assert!((pred_a - pred_j).abs() < 1e-9 * pred_a.abs().max(1e-12));
+                }
+            }
+        }
+    }
+}
