@@ -597,10 +597,13 @@ impl<F: FnMut(&SubstepInfo<'_>)> Method for Traced<'_, F> {
         StagnationRule::OFF // sweeps are cheap and CCD's progress uneven: never abandoned early
     }
 
-    fn prepare(&mut self, problem: &Problem) -> Result<()> {
+    fn prepare(&mut self, problem: &Problem, repeat: bool) -> Result<()> {
         let ccd = &mut *self.ccd;
-        ccd.setup(problem);
         ccd.s.sweep = 0;
+        if repeat && ccd.ws.is_some() {
+            return Ok(()); // set up for this problem by the attempt before
+        }
+        ccd.setup(problem);
         ccd.s.q.clear();
         ccd.s.q.resize(problem.dof(), 0.0);
         problem.check(&ccd.s.q, ccd.ws.as_ref().expect("workspace made in setup"))

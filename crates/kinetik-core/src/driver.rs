@@ -130,8 +130,9 @@ pub trait Method {
     }
 
     /// Sizes the scratch for `problem` (reallocating only when its shape changed) and checks it
-    /// fits ([`Problem::check`]); resets any per-attempt state.
-    fn prepare(&mut self, problem: &Problem) -> Result<()>;
+    /// fits ([`Problem::check`]); resets any per-attempt state. `repeat`: the previous call was
+    /// for this same problem in the same solve ([`Attempt::repeat`]), so the scratch fits.
+    fn prepare(&mut self, problem: &Problem, repeat: bool) -> Result<()>;
 
     /// The buffer the driver writes the checked start, clamped into the bounds, into.
     fn start_point(&mut self) -> &mut Vec<f64>;
@@ -169,9 +170,11 @@ pub fn drive<M: Method + ?Sized>(
     report: &mut SolveReport,
     attempt: &Attempt,
 ) -> Result<()> {
-    method.validate()?;
+    if !attempt.repeat {
+        method.validate()?;
+    }
     check_q(problem.rig(), q0)?;
-    method.prepare(problem)?;
+    method.prepare(problem, attempt.repeat)?;
     report.reset(method.name());
     let q = method.start_point();
     q.clear();

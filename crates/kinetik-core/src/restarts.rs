@@ -182,14 +182,15 @@ impl<S: Solver> Solver for Restarting<S> {
         let restarts = &self.restarts;
         restarts.validate()?;
         let started = Instant::now();
-        let attempt = |remaining: bool| Attempt {
+        let attempt = |remaining: bool, repeat: bool| Attempt {
             started,
+            repeat,
             abandon: remaining.then_some(Abandon {
                 rule: restarts.stagnation,
                 floor: restarts.position_tolerance * restarts.position_tolerance,
             }),
         };
-        self.inner.solve_attempt(problem, q0, report, &attempt(restarts.max_restarts > 0))?;
+        self.inner.solve_attempt(problem, q0, report, &attempt(restarts.max_restarts > 0, false))?;
         if restarts.max_restarts == 0 || restarts.is_success(report) {
             return Ok(());
         }
@@ -207,7 +208,7 @@ impl<S: Solver> Solver for Restarting<S> {
             }
             sample_within(problem.bounds(), &mut rng, q_start);
             used += 1;
-            self.inner.solve_attempt(problem, q_start, scratch, &attempt(used < restarts.max_restarts))?;
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(used < restarts.max_restarts, true))?;
             iters += scratch.iterations;
             res_evals += scratch.residual_evaluations;
             jac_evals += scratch.jacobian_evaluations;

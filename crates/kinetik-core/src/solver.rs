@@ -84,12 +84,16 @@ pub struct Attempt {
     pub started: Instant,
     /// `Some` while restarts remain: the attempt may be abandoned when it stagnates.
     pub abandon: Option<Abandon>,
+    /// A later attempt of the same solve: the same problem and options as the attempt before,
+    /// on the same solver, so the option and shape checks that attempt made are not repeated
+    /// (θ₀ is still checked).
+    pub repeat: bool,
 }
 
 impl Attempt {
     /// A single attempt starting now, run to the end.
     pub fn single() -> Self {
-        Attempt { started: Instant::now(), abandon: None }
+        Attempt { started: Instant::now(), abandon: None, repeat: false }
     }
 }
 

@@ -70,7 +70,7 @@ pub type GaussNewton = LeastSquares<GaussNewtonOptions>;
 
 /// Gauss-Newton's rule for abandoning a stagnating attempt while restarts remain: 4 iterations,
 /// 0.9 (less than 10 % decrease). It abandons undamped steps' slower progress less eagerly than
-/// LM's rule, which cost GN successes (measurements in docs/benchmarks.md, "Restarts").
+/// LM's rule, which cost GN successes (docs/benchmarks.md, "Restart and safeguard settings").
 pub const STAGNATION: StagnationRule = StagnationRule { window: 4, ratio: 0.9 };
 
 impl StepRule for GaussNewtonOptions {

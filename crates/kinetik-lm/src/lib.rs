@@ -100,7 +100,7 @@ pub type LevenbergMarquardt = LeastSquares<LmOptions>;
 
 /// LM's rule for abandoning a stagnating attempt while restarts remain, with the Chan and
 /// Nielsen dampings: 2 iterations, 0.7 (less than 30 % decrease), the best of the windows and
-/// ratios measured (docs/benchmarks.md, "Restarts").
+/// ratios measured (docs/benchmarks.md, "Restart and safeguard settings").
 pub const STAGNATION: StagnationRule = StagnationRule { window: 2, ratio: 0.7 };
 
 /// The rule for the slow fixed-λ dampings (Sugihara, Wampler): Gauss-Newton's more patient
@@ -124,13 +124,13 @@ impl Default for LmState {
 }
 
 /// Factor on the fixed rules' λ after each rejected trial: the best of the factors measured
-/// (docs/benchmarks.md, "LM safeguard").
+/// (docs/benchmarks.md, "Restart and safeguard settings").
 const SAFEGUARD_BOOST: f64 = 5.0;
 
 /// The next iteration starts from the accepted safeguard factor divided by this (never below
 /// 1), instead of from 1: where the rule's λ is too small (near a constrained or singular
 /// solution), every iteration would otherwise repeat the same rejections. The best of the
-/// decays measured (docs/benchmarks.md, "LM safeguard").
+/// decays measured (docs/benchmarks.md, "Restart and safeguard settings").
 const BOOST_DECAY: f64 = 2.0;
 
 /// Floor of a Marquardt scale entry relative to the largest diagonal, so a parameter that does

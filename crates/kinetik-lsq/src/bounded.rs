@@ -51,6 +51,7 @@ impl NormalEquations {
     /// crosses (at most n rounds). Clipping the step after the fact instead bends it away from
     /// the model's minimiser, so the model no longer predicts the trial and steps get rejected
     /// (the measurements are in docs/design.md, "Bounded steps").
+    #[inline]
     pub fn solve_in_box(&mut self, q: &[f64], bounds: &Bounds, mut solve_once: impl FnMut(&mut Self)) {
         self.pinned.fill(false);
         self.pin_and_resolve(q, bounds, &mut solve_once);
@@ -59,6 +60,7 @@ impl NormalEquations {
         self.pinned.fill(false);
     }
 
+    #[inline]
     fn pin_and_resolve(&mut self, q: &[f64], bounds: &Bounds, solve_once: &mut impl FnMut(&mut Self)) {
         solve_once(self);
         for _ in 0..self.dim() {

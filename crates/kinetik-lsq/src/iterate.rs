@@ -164,8 +164,8 @@ impl<R: StepRule> Method for LeastSquares<R> {
         self.options.stagnation()
     }
 
-    fn prepare(&mut self, problem: &Problem) -> Result<()> {
-        if !self.buffers.as_ref().is_some_and(|b| b.fits(problem)) {
+    fn prepare(&mut self, problem: &Problem, repeat: bool) -> Result<()> {
+        if !self.buffers.as_ref().is_some_and(|b| repeat || b.fits(problem)) {
             let b = LsqBuffers::new(problem);
             problem.check(&b.trial, &b.ws)?;
             self.buffers = Some(b);
