@@ -642,6 +642,14 @@ impl<F: FnMut(&SubstepInfo<'_>)> Method for Traced<'_, F> {
     fn workspace(&self) -> &Workspace {
         self.ccd.ws.as_ref().expect("workspace made in setup")
     }
+
+    fn workspace_mut(&mut self) -> &mut Workspace {
+        self.ccd.ws.as_mut().expect("workspace made in setup")
+    }
+
+    fn honours_goals_only(&self) -> bool {
+        false // the O(goals) substeps cost the θ-only terms themselves
+    }
 }
 
 impl Solver for Ccd {

@@ -9,8 +9,7 @@ use kinetik::kinematics::Kinematics;
 use kinetik::nalgebra::{Isometry3, Point3};
 use kinetik::sampling::{SplitMix64, sample_within};
 use kinetik::{
-    Goal, GoalId, GoalTolerance, LinkId, Problem, RestartOptions, Rig, SolveReport, SolverConfig, SolverKind,
-    SolverOptions, rigs,
+    Goal, GoalId, LinkId, Problem, RestartOptions, Rig, SolveReport, SolverConfig, SolverKind, SolverOptions, rigs,
 };
 use plotters::prelude::*;
 
@@ -141,7 +140,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
         }
     }
     let cases = cases(args)?;
-    let restarts = RestartOptions { max_restarts: args.restarts, seed: args.seed, ..Default::default() };
+    let restarts = RestartOptions { max_restarts: args.restarts, ..Default::default() };
     let total = cases.len() * kinds.len() * (args.targets + args.targets.min(PLOT_TARGETS));
     let progress = Progress::new(total as u64);
     let mut all = Vec::new();
@@ -154,7 +153,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
     }
     progress.finish();
     println!(
-        "{} targets per rig (seed {}), from the zero pose, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits",
+        "{} targets per rig (seed {}), from the zero pose, library defaults, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits",
         args.targets, args.seed, args.restarts
     );
     println!(
@@ -189,11 +188,9 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
 fn run_one(case: &Case, kind: SolverKind, restarts: &RestartOptions, progress: &Progress) -> Result<Outcome, CliError> {
     let (mut problem, ids) = case.problem()?;
     let q0 = case.rig.zero_pose();
-    // Stop once every goal is within a tenth of the success tolerances (see docs/benchmarks.md).
-    let stop =
-        GoalTolerance { position: restarts.position_tolerance / 10.0, rotation: restarts.rotation_tolerance / 10.0 };
-    let base = SolverOptions { goal_tolerance: Some(stop), ..kind.default_options() };
-    let mut config = SolverConfig { restarts: restarts.clone(), options: Some(base.clone()) };
+    // The library's defaults (`options: None`), as a user gets them.
+    let mut config = SolverConfig { restarts: restarts.clone(), options: None };
+    let base = kind.options_for(restarts);
     let mut solver = kind.build(&config)?;
     let mut report = SolveReport::default();
     let (mut times, mut ok, mut iters, mut evals) = (Vec::with_capacity(case.targets.len()), 0, 0, 0);

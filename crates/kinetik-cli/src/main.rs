@@ -155,12 +155,16 @@ pub(crate) struct SolveArgs {
     /// previous row's solution), or a CSV file with columns q0..q{n-1} (one row, or one per target).
     #[arg(long, default_value = "zero")]
     pub(crate) init: String,
-    /// Random restarts when a solve misses the tolerances.
-    #[arg(long, default_value_t = 0)]
+    /// Restarts when a solve misses the tolerances (0: none). Each target stops at the first
+    /// attempt that meets them; the starts spread out from the initial guess (see README).
+    #[arg(long, default_value_t = kinetik::DEFAULT_MAX_RESTARTS)]
     pub(crate) restarts: usize,
-    /// Seed of the restart sampler.
+    /// Seed of the restart sampler (the same input gives the same output, on any --threads).
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
+    /// Wall-time budget per target in milliseconds, over all its attempts (default: none).
+    #[arg(long, value_name = "MS")]
+    pub(crate) time_budget: Option<f64>,
     /// Position tolerance for success (m).
     #[arg(long, default_value_t = 1e-4)]
     pub(crate) pos_tol: f64,
@@ -193,11 +197,11 @@ pub(crate) struct CompareArgs {
     /// Targets per rig.
     #[arg(long, default_value_t = 200)]
     pub(crate) targets: usize,
-    /// Seed of the targets (and of the restarts).
+    /// Seed of the targets.
     #[arg(long, default_value_t = 2026)]
     pub(crate) seed: u64,
-    /// Restarts per solve.
-    #[arg(long, default_value_t = 50)]
+    /// Restarts per solve (default: the library's); every other setting is the library's default.
+    #[arg(long, default_value_t = kinetik::DEFAULT_MAX_RESTARTS)]
     pub(crate) restarts: usize,
     /// Folder for the convergence plots (SVG and PNG).
     #[arg(long, default_value = "kinetik-compare")]

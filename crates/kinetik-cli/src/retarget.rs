@@ -218,7 +218,7 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
     let follow = problem.add_term(Regularization::new(weights, clip[0].clone()))?;
     let config = SolverConfig {
         options: Some(SolverOptions { max_iterations: a.max_iters, ..Default::default() }),
-        restarts: RestartOptions::default(),
+        restarts: RestartOptions::off(), // a clip is tracked frame to frame: no jumps to other branches
     };
     let solver = kind.build(&config)?;
     let mut tracker = Tracker::new(problem, solver, &clip[0], SMOOTHING)?;

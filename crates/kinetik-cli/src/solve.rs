@@ -6,8 +6,8 @@ use std::time::Instant;
 use kinetik::kinematics::{Kinematics, check_q};
 use kinetik::nalgebra::{Isometry3, Point3};
 use kinetik::{
-    GaussianPrior, Goal, GoalId, PosePrior, Problem, RestartOptions, SolveReport, Solver, SolverConfig, SolverKind,
-    SolverOptions,
+    GaussianPrior, Goal, GoalId, PosePrior, Problem, Regularization, RestartOptions, RestartOrder, SolveReport, Solver,
+    SolverConfig, SolverKind, SolverOptions, TermId,
 };
 
 use crate::csvio::{Table, num, write_atomic};
@@ -75,7 +75,8 @@ fn init(spec: &str, rig: &kinetik::Rig, rows: usize) -> Result<Init, CliError> {
 }
 
 /// A thread's problem, goals, solver and report.
-type State = (Problem, Vec<GoalId>, Box<dyn Solver + Send>, SolveReport);
+/// A thread's problem, its goals, the tracking regulariser (eq. 23) if any, solver and report.
+type State = (Problem, Vec<GoalId>, Option<TermId>, Box<dyn Solver + Send>, SolveReport);
 
 /// One solved row.
 struct Row {
@@ -86,6 +87,8 @@ struct Row {
     goal_errs: Vec<(f64, f64)>,
     iterations: usize,
     solve_ns: u128,
+    /// With `--init previous`: the largest joint change from the previous row's solution.
+    max_dq: Option<f64>,
     q: Vec<f64>,
 }
 
@@ -149,6 +152,11 @@ fn prior(a: &SolveArgs, dof: usize) -> Result<Option<Prior>, CliError> {
     }))
 }
 
+/// ε of the tracking regulariser (eq. 23) with `--init previous`: the tracker's documented
+/// choice (docs/design.md, "Tracking"), small enough that the regularised minimum lies within
+/// the goal tolerance.
+const TRACKING_SMOOTHING: f64 = 1e-6;
+
 /// `kinetik solve`.
 pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     let kind: SolverKind = a.solver.parse()?;
@@ -181,15 +189,31 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     if matches!(start, Init::Previous(_)) && a.threads > 1 {
         return Err(CliError::input("--init previous warm-starts each row from the one before: use --threads 1"));
     }
+    let time_budget = match a.time_budget {
+        None => None,
+        Some(ms) if ms.is_finite() && ms > 0.0 && ms <= 1e12 => Some(std::time::Duration::from_secs_f64(ms / 1000.0)),
+        Some(ms) => {
+            return Err(CliError::input(format!(
+                "--time-budget must be a finite number of milliseconds > 0, got {ms}"
+            )));
+        }
+    };
+    let tracking = matches!(start, Init::Previous(_));
+    let restarts = RestartOptions {
+        max_restarts: a.restarts,
+        seed: a.seed,
+        position_tolerance: a.pos_tol,
+        rotation_tolerance: a.rot_tol,
+        // Tracking retries near the previous row's solution first, so a frame that misses its
+        // warm solve does not jump to another branch.
+        order: if tracking { RestartOrder::Near } else { RestartOrder::Spread },
+        ..Default::default()
+    };
+    // The library's defaults for this kind (a goal tolerance a tenth of the success
+    // tolerances), with the caps given here.
     let config = SolverConfig {
-        options: Some(SolverOptions { max_iterations: a.max_iters, ..Default::default() }),
-        restarts: RestartOptions {
-            max_restarts: a.restarts,
-            seed: a.seed,
-            position_tolerance: a.pos_tol,
-            rotation_tolerance: a.rot_tol,
-            ..Default::default()
-        },
+        options: Some(SolverOptions { max_iterations: a.max_iters, time_budget, ..kind.options_for(&restarts) }),
+        restarts,
     };
     let goal = |tip: kinetik::LinkId, t: &Isometry3<f64>| match a.goal {
         GoalArg::Pose => Goal::pose(tip, *t),
@@ -211,16 +235,26 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
             }
             None => {}
         }
-        Ok((p, ids, kind.build(&config)?, SolveReport::default()))
+        // Tracking: eq. 23's ε‖θ − θ_old‖², θ_old the previous row's solution, so that a
+        // redundant rig does not drift through its null space from frame to frame.
+        let smooth = if tracking {
+            Some(p.add_term(Regularization::toward(rig.zero_pose(), TRACKING_SMOOTHING))?)
+        } else {
+            None
+        };
+        Ok((p, ids, smooth, kind.build(&config)?, SolveReport::default()))
     };
     make_state()?; // configuration errors surface before any work
     let n = rig.dof();
     let solve_row = |state: &mut Result<State, CliError>, i: usize, q0: &[f64]| -> Result<Row, CliError> {
-        let (p, ids, s, report) = state.as_mut().map_err(|e| e.clone())?;
+        let (p, ids, smooth, s, report) = state.as_mut().map_err(|e| e.clone())?;
         for (g, id) in ids.iter().enumerate() {
             p.set_goal_target(*id, targets[i][g])?;
         }
         check_q(p.rig(), q0)?;
+        if let Some(id) = smooth {
+            p.set_regularization_reference(*id, q0)?;
+        }
         let t0 = Instant::now();
         s.solve_into(p, q0, report)?;
         let solve_ns = t0.elapsed().as_nanos();
@@ -233,14 +267,24 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         let rot_err = goal_errs.iter().map(|e| e.1).fold(0.0, f64::max);
         let success =
             goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol) && p.bounds().contains(&report.q, 0.0);
-        Ok(Row { success, pos_err, rot_err, goal_errs, iterations: report.iterations, solve_ns, q: report.q.clone() })
+        Ok(Row {
+            success,
+            pos_err,
+            rot_err,
+            goal_errs,
+            iterations: report.iterations,
+            solve_ns,
+            max_dq: None,
+            q: report.q.clone(),
+        })
     };
     let rows: Vec<Row> = match start {
         Init::Previous(mut q) => {
             let mut st = make_state();
             let mut out = Vec::with_capacity(targets.len());
             for i in 0..targets.len() {
-                let r = solve_row(&mut st, i, &q)?;
+                let mut r = solve_row(&mut st, i, &q)?;
+                r.max_dq = Some(r.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
                 q.clone_from(&r.q);
                 out.push(r);
             }
@@ -252,6 +296,9 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut header: Vec<String> =
         ["row", "success", "pos_err", "rot_err", "iterations", "solve_ns"].map(String::from).to_vec();
     let multi = loaded.tips.len() > 1;
+    if tracking {
+        header.push("max_dq".into());
+    }
     if multi {
         for (name, _) in &loaded.tips {
             header.extend([format!("{name}.pos_err"), format!("{name}.rot_err")]);
@@ -270,6 +317,9 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                 r.iterations.to_string(),
                 r.solve_ns.to_string(),
             ];
+            if let Some(d) = r.max_dq {
+                v.push(num(d));
+            }
             if multi {
                 v.extend(r.goal_errs.iter().flat_map(|&(p, r)| [num(p), num(r)]));
             }

@@ -15,10 +15,14 @@ fn p(path: &Path) -> &str {
     path.to_str().expect("UTF-8 temp path")
 }
 
-/// The header `solve` must write for `n` joints.
-fn solve_header(n: usize) -> Vec<String> {
+/// The header `solve` must write for `n` joints (`tracking`: with `--init previous`, which adds
+/// each row's largest joint change, `max_dq`).
+fn solve_header(n: usize, tracking: bool) -> Vec<String> {
     let mut h: Vec<String> =
         ["row", "success", "pos_err", "rot_err", "iterations", "solve_ns"].map(String::from).to_vec();
+    if tracking {
+        h.push("max_dq".into());
+    }
     h.extend(common::q_header(n));
     h
 }
@@ -55,7 +59,8 @@ fn solve_with(rig: &[&str], n: usize, targets: &Path, out: &Path, extra: &[&str]
         assert!(stdout.contains(word), "summary lacks `{word}`: {stdout}");
     }
     let t = Csv::read(out);
-    assert_eq!(t.header, solve_header(n));
+    let tracking = extra.windows(2).any(|w| w == ["--init", "previous"]);
+    assert_eq!(t.header, solve_header(n, tracking));
     let rows = t.column("row");
     assert_eq!(rows, (0..rows.len()).map(|i| i as f64).collect::<Vec<_>>(), "row column in order");
     t
@@ -246,9 +251,12 @@ fn init_previous_tracks_a_smooth_trajectory() {
     // Warm starts: each frame begins at the last one's answer, a small step away, so the path
     // in joint space is continuous and each frame after the first needs few iterations.
     let q = sol.qs(7);
+    let max_dq = sol.column("max_dq");
     for k in 1..frames {
         let step = q[k].iter().zip(&q[k - 1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         assert!(step < 0.3, "frame {k}: joint-space jump of {step} rad");
+        // The reported largest joint change is the one between the rows written.
+        assert!((max_dq[k] - step).abs() <= 1e-12 * step.max(1.0), "frame {k}: max_dq {} vs {step}", max_dq[k]);
     }
     let iters = sol.column("iterations");
     let warm: f64 = iters[1..].iter().sum::<f64>() / (frames - 1) as f64;

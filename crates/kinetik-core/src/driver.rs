@@ -32,12 +32,14 @@ pub struct Counted<'a> {
     problem: &'a Problem,
     residuals: usize,
     jacobians: usize,
+    /// Evaluate the goals alone (the other blocks' rows zero): the goal-priority stage.
+    goals_only: bool,
 }
 
 impl<'a> Counted<'a> {
     /// Counts from zero.
     pub fn new(problem: &'a Problem) -> Self {
-        Counted { problem, residuals: 0, jacobians: 0 }
+        Counted { problem, residuals: 0, jacobians: 0, goals_only: false }
     }
 
     /// The problem.
@@ -50,21 +52,27 @@ impl<'a> Counted<'a> {
     pub fn evaluate(&mut self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
         self.residuals += 1;
         self.jacobians += usize::from(with_jacobian);
-        self.problem.evaluate_unchecked(q, ws, with_jacobian)
+        ws.kinematics.update_unchecked(self.problem.rig(), q);
+        self.problem.evaluate_terms_masked(q, ws, with_jacobian, self.goals_only)
     }
 
     /// `r` (and `J`) from the frames already in `ws`, which must be those of `q` (no FK).
     pub fn evaluate_terms(&mut self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
         self.residuals += 1;
         self.jacobians += usize::from(with_jacobian);
-        self.problem.evaluate_terms_unchecked(q, ws, with_jacobian)
+        self.problem.evaluate_terms_masked(q, ws, with_jacobian, self.goals_only)
     }
 
     /// `J` at a point whose residual was evaluated (and counted) without it, from the frames in
     /// `ws` (no FK): counted as a Jacobian evaluation only.
     pub fn complete_jacobian(&mut self, q: &[f64], ws: &mut Workspace) {
         self.jacobians += 1;
-        self.problem.evaluate_terms_unchecked(q, ws, true);
+        self.problem.evaluate_terms_masked(q, ws, true, self.goals_only);
+    }
+
+    /// Whether only the goals are evaluated (the goal-priority stage of [`drive`]).
+    pub fn goals_only(&self) -> bool {
+        self.goals_only
     }
 
     /// Counts `n` evaluations of f that a method made its own way (CCD's O(goals) substeps).
@@ -154,6 +162,17 @@ pub trait Method {
     /// The evaluation (frames, r) at the current point.
     fn workspace(&self) -> &Workspace;
 
+    /// The same, to evaluate the whole problem into once more at the end of a goal-priority
+    /// stage (its frames stay those of the current point).
+    fn workspace_mut(&mut self) -> &mut Workspace;
+
+    /// Whether every evaluation the method makes goes through [`Counted`], so that the driver
+    /// can run its goal-priority stage on it. Default `true`; CCD's O(goals) substeps compute
+    /// their own costs, so it says `false`.
+    fn honours_goals_only(&self) -> bool {
+        true
+    }
+
     /// Called once the attempt has ended and its report is written (GN and LM keep the frames,
     /// so a solve that starts where this one ended skips its first FK).
     fn end(&mut self, problem: &Problem) {
@@ -189,7 +208,7 @@ pub fn drive<M: Method + ?Sized>(
     let mut counted = Counted::new(problem);
     let f0 = method.start_cost(&mut counted, !goals_met);
     report.initial_cost = f0;
-    let (termination, iterations, f) = if !f0.is_finite() {
+    let (mut termination, mut iterations, mut f) = if !f0.is_finite() {
         (Termination::NumericalFailure, 0, f0)
     } else if f0 <= options.cost_tolerance {
         (Termination::CostTolerance, 0, f0)
@@ -201,6 +220,38 @@ pub fn drive<M: Method + ?Sized>(
         let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
         iterate(&mut driven, f0, &stop, &mut stagnation, history)
     };
+    // The goal-priority stage: where the goal tolerance is set and the whole problem's minimum
+    // misses it (a prior or regulariser pulling the goals off), continue from there on the
+    // goals alone, so that a secondary term never costs a reachable goal its tolerance; the
+    // secondary terms have still chosen where on the goals' solution set the solve lands.
+    let goal_stage = options.goal_tolerance.is_some()
+        && method.honours_goals_only()
+        && problem.goal_count() < problem.block_count()
+        && !matches!(termination, Termination::GoalTolerance | Termination::NumericalFailure | Termination::TimeBudget)
+        && !stop.goals_met(problem, &method.workspace().kinematics);
+    if goal_stage {
+        report.q.clear();
+        report.q.extend_from_slice(method.q());
+        let start = method.start_point();
+        start.clear();
+        start.extend_from_slice(&report.q);
+        method.start_frames(problem);
+        counted.goals_only = true;
+        let f1 = method.start_cost(&mut counted, true);
+        // An attempt that stagnated because the secondary terms held the goals off gets here
+        // too; one heading for a local minimum of the goals is abandoned again, as fast.
+        let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
+        let history = options.record_history.then_some(&mut report.history);
+        let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
+        let (t, it, _) = iterate(&mut driven, f1, &stop, &mut stagnation, history);
+        termination = t;
+        iterations += it;
+        // The report's cost is the whole problem's, at the point the stage ended.
+        report.q.clear();
+        report.q.extend_from_slice(method.q());
+        f = problem.evaluate_unchecked(&report.q, method.workspace_mut(), false);
+        counted.residuals += 1;
+    }
     report.termination = termination;
     report.iterations = iterations;
     report.residual_evaluations = counted.residual_evaluations();
@@ -252,7 +303,7 @@ pub trait Iterate {
 ///
 /// After each iteration, in order: a non-finite cost stops with
 /// [`Termination::NumericalFailure`], then the goal tolerance, the cost, decrease and step tests,
-/// the iteration and time budgets, and the stagnation test.
+/// the iteration and time budgets, and the stagnation test ([`Termination::Abandoned`]).
 pub fn iterate(
     it: &mut impl Iterate,
     f0: f64,
@@ -301,7 +352,7 @@ pub fn iterate(
             break t;
         }
         if stagnation.push(f) {
-            break Termination::Stalled;
+            break Termination::Abandoned;
         }
     };
     (termination, iteration, f)

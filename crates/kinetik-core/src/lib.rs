@@ -57,7 +57,7 @@ pub use location::At;
 pub use options::{GoalTolerance, SolverOptions, nonneg, positive};
 pub use problem::{Bounds, GoalId, Problem, RowStructure, TermId, Workspace};
 pub use report::{IterationRecord, SolveReport, Termination};
-pub use restarts::{RestartOptions, Restarting, Stagnation, StagnationRule};
+pub use restarts::{DEFAULT_MAX_RESTARTS, RestartOptions, RestartOrder, Restarting, Stagnation, StagnationRule};
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
 pub use solver::{Abandon, Attempt, Solver, initial_point};
 pub use terms::{

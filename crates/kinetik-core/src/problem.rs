@@ -438,6 +438,13 @@ impl Problem {
     /// the link frames already in `ws`, which must be those of `q` (no FK). A solver that
     /// evaluated a trial point without its Jacobian calls this once it knows it needs `J` there.
     pub fn evaluate_terms_unchecked(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
+        self.evaluate_terms_masked(q, ws, with_jacobian, false)
+    }
+
+    /// [`evaluate_terms_unchecked`](Self::evaluate_terms_unchecked), with every non-goal block's
+    /// rows set to zero when `goals_only`: the goals' own least-squares problem on the same
+    /// workspace layout, for the driver's goal-priority stage (docs/design.md, "Defaults").
+    pub fn evaluate_terms_masked(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool, goals_only: bool) -> f64 {
         let Workspace { kinematics, residual, jacobian, .. } = ws;
         let ctx = EvalContext { rig: &self.rig, q, kinematics };
         if with_jacobian {
@@ -447,6 +454,10 @@ impl Problem {
             let t = self.block_term(block);
             let dim = t.dim();
             let r = &mut residual.as_mut_slice()[off..off + dim];
+            if goals_only && matches!(block, Block::Term(_)) {
+                r.fill(0.0); // its Jacobian rows were zeroed above
+                continue;
+            }
             if with_jacobian {
                 let mut rows = jacobian.rows_mut(off, dim);
                 t.evaluate(&ctx, r, Some(&mut rows));

@@ -31,6 +31,9 @@ pub enum Termination {
     Stalled,
     /// Evaluation produced NaN or inf; θ is the last finite point.
     NumericalFailure,
+    /// Given up while restarts remained: the cost stagnated above the goal tolerance
+    /// ([`StagnationRule`](crate::StagnationRule)), so a fresh start was cheaper.
+    Abandoned,
 }
 
 impl Termination {
@@ -59,6 +62,7 @@ impl Termination {
             Termination::TimeBudget => "time budget used up",
             Termination::Stalled => "no decreasing step found",
             Termination::NumericalFailure => "non-finite value in evaluation",
+            Termination::Abandoned => "abandoned for a restart (cost stagnating above the tolerance)",
         }
     }
 }

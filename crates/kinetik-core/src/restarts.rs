@@ -10,17 +10,19 @@ use std::time::{Duration, Instant};
 
 use crate::error::{Error, Result};
 use crate::options::nonneg;
+use crate::problem::Bounds;
 use crate::problem::Problem;
-use crate::report::SolveReport;
-use crate::sampling::{SplitMix64, sample_within};
+use crate::report::{SolveReport, Termination};
+use crate::sampling::{SplitMix64, lerp, sample_within, sampling_range};
 use crate::solver::{Abandon, Attempt, Solver};
 
-/// Random restarts: when a solve ends with its goals not met, start again from a configuration
-/// sampled uniformly within the bounds, with a seeded deterministic generator, and keep the best
-/// result. Off by default (`max_restarts = 0`).
+/// Restarts: when a solve ends with its goals not met, start again from another configuration
+/// (see [`RestartOrder`]), with a seeded deterministic generator, and keep the best result. On
+/// by default ([`DEFAULT_MAX_RESTARTS`]); an attempt that meets the tolerances ends the solve,
+/// so a target the first attempt solves costs one attempt.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RestartOptions {
-    /// How many restarts at most (0 = off, the default).
+    /// How many restarts at most (0 = off). Default [`DEFAULT_MAX_RESTARTS`].
     pub max_restarts: usize,
     /// Seed of the sampler (SplitMix64). Default 0.
     pub seed: u64,
@@ -33,17 +35,104 @@ pub struct RestartOptions {
     /// than converging to it. `None` (the default) takes the solver's own measured rule
     /// (`kinetik_lm::STAGNATION`, `kinetik_gauss_newton::STAGNATION`; CCD never abandons).
     pub stagnation: Option<StagnationRule>,
+    /// Where the restarts start from. Default [`RestartOrder::Spread`].
+    pub order: RestartOrder,
+}
+
+/// The default cap on restarts per solve (docs/design.md, "Restarts", says how it was chosen).
+pub const DEFAULT_MAX_RESTARTS: usize = 50;
+
+/// Where restarts start from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum RestartOrder {
+    /// Outwards from the start: first the start with every parameter that sits on a bound moved
+    /// a tenth of its range inside (a straight limb on its limit is a singular start from which
+    /// a local method cannot tell which way to bend), then the centre of the limits, then
+    /// samples in boxes around the start whose half-width doubles (an eighth, a quarter, a half
+    /// of each range, two samples each), then uniform samples within the bounds.
+    #[default]
+    Spread,
+    /// Near the start first, for tracking, where a jump to another branch is worse than a
+    /// slower frame: samples in boxes around the start whose half-width doubles from 1/32 of
+    /// each range to a half (two samples each), then uniform samples within the bounds. The
+    /// first attempt that meets the goals is thus the one from the smallest box that works.
+    Near,
+    /// Uniform samples within the bounds from the first restart on.
+    Uniform,
 }
 
 impl Default for RestartOptions {
     fn default() -> Self {
         RestartOptions {
-            max_restarts: 0,
+            max_restarts: DEFAULT_MAX_RESTARTS,
             seed: 0,
             position_tolerance: 1e-4,
             rotation_tolerance: 1e-3,
             stagnation: None,
+            order: RestartOrder::Spread,
         }
+    }
+}
+
+impl RestartOptions {
+    /// No restarts: one attempt from the start.
+    pub fn off() -> Self {
+        RestartOptions { max_restarts: 0, ..RestartOptions::default() }
+    }
+}
+
+/// The `k`-th restart's start (k from 1) in `order`, around the clamped start `base`, into `q`.
+/// Overflow-free for any finite bounds (half-ranges are halved before they are subtracted, and
+/// samples are drawn by [`lerp`]).
+fn restart_start(order: RestartOrder, k: usize, base: &[f64], bounds: &Bounds, rng: &mut SplitMix64, q: &mut [f64]) {
+    match order {
+        RestartOrder::Uniform => return sample_within(bounds, rng, q),
+        RestartOrder::Near => {
+            let stage = k - 1;
+            for (i, x) in q.iter_mut().enumerate() {
+                let (lo, hi) = sampling_range(bounds, i);
+                let half = 0.5 * hi - 0.5 * lo;
+                let c = base[i].clamp(lo, hi);
+                let (a, b) = if stage < 10 {
+                    let w = half / f64::from(1u32 << (5 - stage / 2));
+                    ((c - w).max(lo), (c + w).min(hi))
+                } else {
+                    (lo, hi)
+                };
+                *x = lerp(a, b, rng.next_f64());
+            }
+            return;
+        }
+        RestartOrder::Spread => {}
+    }
+    // Stage 0 is skipped when no parameter sits on a bound.
+    let on_bound = |i: usize| {
+        let (l, u) = (bounds.lower()[i], bounds.upper()[i]);
+        l < u && (base[i] <= l || base[i] >= u)
+    };
+    let stage = if (0..base.len()).any(on_bound) { k - 1 } else { k };
+    for (i, x) in q.iter_mut().enumerate() {
+        let (lo, hi) = sampling_range(bounds, i);
+        let half = 0.5 * hi - 0.5 * lo;
+        let c = base[i].clamp(lo, hi);
+        *x = match stage {
+            0 if on_bound(i) => {
+                if c <= lo {
+                    lo + 0.2 * half
+                } else {
+                    hi - 0.2 * half
+                }
+            }
+            0 => c,
+            1 => 0.5 * lo + 0.5 * hi,
+            2..=7 => {
+                let w = half * [0.125, 0.25, 0.5][(stage - 2) / 2];
+                let (a, b) = ((c - w).max(lo), (c + w).min(hi));
+                lerp(a, b, rng.next_f64())
+            }
+            _ => lerp(lo, hi, rng.next_f64()),
+        };
     }
 }
 
@@ -151,7 +240,10 @@ impl Stagnation {
 /// `max_restarts` sampled starts while the result misses the tolerances and the time budget
 /// lasts, and leaves the best result (meets the tolerances, else the lower final cost) with the
 /// iteration and evaluation counts of all attempts added up and `restarts` set. Every attempt
-/// but the last may be abandoned early (see [`Solver::solve_attempt`]).
+/// but the last may be abandoned early (see [`Solver::solve_attempt`]); when no attempt met the
+/// tolerances and the best was abandoned, the last attempt continues the best one instead of a
+/// fresh start, so the result converges to the closest reach that attempt leads to. A solve
+/// that the time budget ended without success says [`Termination::TimeBudget`].
 ///
 /// Its buffers are reused across solves (no allocation once they have grown).
 #[derive(Debug, Clone)]
@@ -164,12 +256,20 @@ pub struct Restarting<S> {
     pub time_budget: Option<Duration>,
     scratch: SolveReport,
     q_start: Vec<f64>,
+    q_base: Vec<f64>,
 }
 
 impl<S: Solver> Restarting<S> {
     /// Wraps `inner`.
     pub fn new(inner: S, restarts: RestartOptions, time_budget: Option<Duration>) -> Self {
-        Restarting { inner, restarts, time_budget, scratch: SolveReport::default(), q_start: Vec::new() }
+        Restarting {
+            inner,
+            restarts,
+            time_budget,
+            scratch: SolveReport::default(),
+            q_start: Vec::new(),
+            q_base: Vec::new(),
+        }
     }
 }
 
@@ -198,28 +298,35 @@ impl<S: Solver> Solver for Restarting<S> {
         let (mut iters, mut res_evals, mut jac_evals) =
             (report.iterations, report.residual_evaluations, report.jacobian_evaluations);
         let mut rng = SplitMix64::new(restarts.seed);
-        let (scratch, q_start) = (&mut self.scratch, &mut self.q_start);
+        let (scratch, q_start, q_base) = (&mut self.scratch, &mut self.q_start, &mut self.q_base);
+        q_base.clear();
+        q_base.extend_from_slice(q0); // checked by the first attempt
+        problem.bounds().project(q_base);
         q_start.clear();
         q_start.resize(problem.dof(), 0.0);
+        let out_of_time = || self.time_budget.is_some_and(|b| started.elapsed() >= b);
         let mut used = 0;
-        while used < restarts.max_restarts && !restarts.is_success(report) {
-            if self.time_budget.is_some_and(|b| started.elapsed() >= b) {
-                break;
-            }
-            sample_within(problem.bounds(), &mut rng, q_start);
+        while used < restarts.max_restarts && !restarts.is_success(report) && !out_of_time() {
             used += 1;
-            self.inner.solve_attempt(problem, q_start, scratch, &attempt(used < restarts.max_restarts, true))?;
+            let last = used == restarts.max_restarts;
+            if last && report.termination == Termination::Abandoned {
+                // Nothing met the goals (an unreachable target, or bad luck) and the best
+                // attempt was given up early: the last attempt lets it converge, so the result
+                // is the closest reach it leads to.
+                q_start.copy_from_slice(&report.q);
+            } else {
+                restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            }
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(!last, true))?;
             iters += scratch.iterations;
             res_evals += scratch.residual_evaluations;
             jac_evals += scratch.jacobian_evaluations;
-            let better = match (restarts.is_success(scratch), restarts.is_success(report)) {
-                (true, false) => true,
-                (false, true) => false,
-                _ => scratch.final_cost < report.final_cost,
-            };
-            if better {
+            if better(restarts, scratch, report) {
                 std::mem::swap(report, scratch);
             }
+        }
+        if !restarts.is_success(report) && out_of_time() {
+            report.termination = Termination::TimeBudget;
         }
         report.initial_cost = initial_cost;
         report.iterations = iters;
@@ -228,5 +335,15 @@ impl<S: Solver> Solver for Restarting<S> {
         report.restarts = used;
         report.elapsed = started.elapsed();
         Ok(())
+    }
+}
+
+/// Whether `candidate` is better than `best`: it meets the tolerances and `best` does not, or
+/// both or neither do and it costs less.
+fn better(restarts: &RestartOptions, candidate: &SolveReport, best: &SolveReport) -> bool {
+    match (restarts.is_success(candidate), restarts.is_success(best)) {
+        (true, false) => true,
+        (false, true) => false,
+        _ => candidate.final_cost < best.final_cost,
     }
 }

@@ -34,10 +34,18 @@ impl SplitMix64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// Uniform in [lo, hi).
+    /// Uniform in [lo, hi), overflow-free for any finite ends (see [`lerp`]).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
+        lerp(lo, hi, self.next_f64())
     }
+}
+
+/// `lo + t·(hi − lo)` for t in [0, 1], and where `hi − lo` overflows (ends near ±1e308) the
+/// convex combination `(1 − t)·lo + t·hi`, whose terms cannot overflow: always finite for finite
+/// ends, and the plain formula's value wherever that is finite.
+pub fn lerp(lo: f64, hi: f64, t: f64) -> f64 {
+    let range = hi - lo;
+    if range.is_finite() { lo + range * t } else { (1.0 - t) * lo + t * hi }
 }
 
 /// The range a sample of parameter `i` is drawn from: the bounds, with an infinite end replaced

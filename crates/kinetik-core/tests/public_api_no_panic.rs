@@ -636,6 +636,7 @@ proptest! {
             position_tolerance: rtols[0],
             rotation_tolerance: rtols[1],
             stagnation: Some(kinetik_core::StagnationRule { window, ratio: rtols[2] }),
+            order: kinetik_core::RestartOrder::Spread,
         };
         let valid = nonneg(rtols[0]) && nonneg(rtols[1]) && rtols[2] > 0.0 && rtols[2] <= 1.0 && window <= kinetik_core::Stagnation::MAX_WINDOW;
         let r = no_panic("RestartOptions::validate", || ro.validate());

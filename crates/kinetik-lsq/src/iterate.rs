@@ -228,6 +228,12 @@ impl<R: StepRule> Method for LeastSquares<R> {
         &self.b().ws
     }
 
+    fn workspace_mut(&mut self) -> &mut Workspace {
+        let b = self.b_mut();
+        b.ws_has_jacobian = false; // the caller overwrites r (and J) there
+        &mut b.ws
+    }
+
     fn end(&mut self, problem: &Problem) {
         let b = self.b_mut();
         if !b.frames_of_rig(problem) {

@@ -148,7 +148,8 @@ impl SolverKind {
     }
 
     /// The shared options this kind uses by default: [`SolverOptions::default`], except CCD's
-    /// 500 sweeps (it needs more, cheaper, iterations than GN/LM need steps).
+    /// 500 sweeps (it needs more, cheaper, iterations than GN/LM need steps). [`build`](Self::build)
+    /// adds a goal tolerance a tenth of the restart tolerances when the options are left to it.
     pub fn default_options(self) -> SolverOptions {
         match self {
             SolverKind::Ccd => SolverOptions { max_iterations: 500, ..SolverOptions::default() },
@@ -156,14 +157,29 @@ impl SolverKind {
         }
     }
 
-    /// A solver of this kind with `config`, or [`Error::NotCompiled`]. With restarts asked for,
-    /// every kind is wrapped in [`Restarting`], the one restart path.
+    /// The options [`build`](Self::build) gives this kind when `config.options` is `None`:
+    /// [`default_options`](Self::default_options), stopping once every goal is within a tenth of
+    /// `restarts`' success tolerances (further digits would cost iterations that no caller of
+    /// the success test sees).
+    pub fn options_for(self, restarts: &RestartOptions) -> SolverOptions {
+        SolverOptions {
+            goal_tolerance: Some(GoalTolerance {
+                position: restarts.position_tolerance / 10.0,
+                rotation: restarts.rotation_tolerance / 10.0,
+            }),
+            ..self.default_options()
+        }
+    }
+
+    /// A solver of this kind with `config`, or [`Error::NotCompiled`]. With restarts (the
+    /// default, [`RestartOptions::default`]), every kind is wrapped in [`Restarting`], the one
+    /// restart path; `config.options = None` gives [`options_for`](Self::options_for).
     pub fn build(self, config: &SolverConfig) -> Result<Box<dyn Solver + Send>, Error> {
         if let Some(o) = &config.options {
             o.validate()?;
         }
         config.restarts.validate()?;
-        let solver = self.build_single(config.options.clone().unwrap_or_else(|| self.default_options()))?;
+        let solver = self.build_single(config.options.clone().unwrap_or_else(|| self.options_for(&config.restarts)))?;
         Ok(if config.restarts.max_restarts == 0 {
             solver
         } else {
@@ -229,13 +245,16 @@ impl FromStr for SolverKind {
     }
 }
 
-/// Settings every solver kind takes: the shared options and restarts.
+/// Settings every solver kind takes: the shared options and restarts. The default is the
+/// configuration that measured best (docs/design.md, "Defaults"): each kind's own options,
+/// stopping at a tenth of the success tolerances, and restarts on.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SolverConfig {
     /// Iteration limits, tolerances, time budget, history; `None` keeps each solver's own
-    /// defaults (CCD, for one, allows more of its cheap sweeps than GN/LM allow steps).
+    /// defaults (CCD, for one, allows more of its cheap sweeps than GN/LM allow steps), with a
+    /// goal tolerance from `restarts` ([`SolverKind::options_for`]).
     pub options: Option<SolverOptions>,
-    /// Random restarts (off by default).
+    /// Restarts, and the success tolerances they test (on by default: [`RestartOptions`]).
     pub restarts: RestartOptions,
 }
 

@@ -1,0 +1,350 @@
+//! What a user gets with the defaults (`SolverConfig::default()`, no tuning), counted, not
+//! timed: success floors on the arms and the humanoid from the zero pose, tracking without
+//! branch jumps, and determinism.
+//!
+//! Success is checked by an FK that shares nothing with kinetik's: the published DH tables
+//! multiplied out as plain 4×4 arrays (Franka's modified DH for the Panda, Universal Robots'
+//! standard DH for the UR5; the same numbers as `crates/kinetik-core/tests/reference/fk_arms.py`,
+//! whose sources that script cites). A report that says "met" but misses by this FK fails the
+//! test: no false successes.
+
+use std::f64::consts::FRAC_PI_2;
+
+use kinetik::kinematics::link_pose;
+use kinetik::nalgebra::{Isometry3, Point3};
+use kinetik::sampling::{SplitMix64, reachable_targets, sample_within};
+use kinetik::{
+    Goal, Problem, RestartOptions, RestartOrder, Rig, SolveReport, Solver, SolverConfig, SolverKind, Tracker, rigs,
+};
+use proptest::prelude::*;
+
+type M4 = [[f64; 4]; 4];
+
+fn mul(a: &M4, b: &M4) -> M4 {
+    let mut c = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            c[i][j] = (0..4).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    c
+}
+
+fn rot_x(t: f64) -> M4 {
+    let (s, c) = t.sin_cos();
+    [[1.0, 0.0, 0.0, 0.0], [0.0, c, -s, 0.0], [0.0, s, c, 0.0], [0.0, 0.0, 0.0, 1.0]]
+}
+
+fn rot_z(t: f64) -> M4 {
+    let (s, c) = t.sin_cos();
+    [[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+}
+
+fn trans(x: f64, z: f64) -> M4 {
+    [[1.0, 0.0, 0.0, x], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, z], [0.0, 0.0, 0.0, 1.0]]
+}
+
+/// Panda flange pose: Craig's modified DH, `RotX(α) TransX(a) RotZ(θ) TransZ(d)` per joint,
+/// then the flange row (d = 0.107). Franka docs, "Robot and interface specifications".
+fn panda_fk(q: &[f64]) -> M4 {
+    const A: [f64; 8] = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088, 0.0];
+    const D: [f64; 8] = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0, 0.107];
+    const AL: [f64; 8] = [0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, 0.0];
+    let mut t = trans(0.0, 0.0);
+    for i in 0..8 {
+        let th = if i < 7 { q[i] } else { 0.0 };
+        t = mul(&t, &mul(&mul(&rot_x(AL[i]), &trans(A[i], 0.0)), &mul(&rot_z(th), &trans(0.0, D[i]))));
+    }
+    t
+}
+
+/// UR5 tool pose: standard DH, `RotZ(θ) TransZ(d) TransX(a) RotX(α)` per joint. Universal
+/// Robots' published UR5 (CB3) table.
+fn ur5_fk(q: &[f64]) -> M4 {
+    const D: [f64; 6] = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
+    const A: [f64; 6] = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];
+    const AL: [f64; 6] = [FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2, 0.0];
+    let mut t = trans(0.0, 0.0);
+    for i in 0..6 {
+        t = mul(&t, &mul(&mul(&rot_z(q[i]), &trans(0.0, D[i])), &mul(&trans(A[i], 0.0), &rot_x(AL[i]))));
+    }
+    t
+}
+
+/// Position error (m) and rotation error (rad) of `t` against the target `x`.
+fn errors(t: &M4, x: &Isometry3<f64>) -> (f64, f64) {
+    let p = x.translation.vector;
+    let dp = ((t[0][3] - p.x).powi(2) + (t[1][3] - p.y).powi(2) + (t[2][3] - p.z).powi(2)).sqrt();
+    let r = x.rotation.to_rotation_matrix();
+    // angle of R_t R_xᵀ from its trace
+    let tr: f64 = (0..3).map(|i| (0..3).map(|k| t[i][k] * r[(i, k)]).sum::<f64>()).sum();
+    (dp, ((tr - 1.0) / 2.0).clamp(-1.0, 1.0).acos())
+}
+
+const POS_TOL: f64 = 1e-4;
+const ROT_TOL: f64 = 1e-3;
+
+/// Solves `count` seeded reachable targets on an arm with the defaults from the zero pose;
+/// returns the successes, each confirmed by the independent FK (a reported success the FK
+/// refutes fails the test).
+fn arm_successes(rig: Rig, fk: fn(&[f64]) -> M4, position: bool, count: usize, seed: u64) -> usize {
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig.clone());
+    let targets = reachable_targets(&rig, p.bounds(), tip, count, seed);
+    let goal = |t: &Isometry3<f64>| {
+        if position { Goal::position(tip, Point3::from(t.translation.vector)) } else { Goal::pose(tip, *t) }
+    };
+    let id = p.add_goal(goal(&targets[0])).unwrap();
+    let mut solver = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+    let mut report = SolveReport::default();
+    let mut ok = 0;
+    for t in &targets {
+        p.set_goal_target(id, *t).unwrap();
+        solver.solve_into(&p, &rig.zero_pose(), &mut report).unwrap();
+        assert!(p.bounds().contains(&report.q, 0.0), "θ outside the limits");
+        let (dp, dr) = errors(&fk(&report.q), t);
+        let met = dp <= POS_TOL && (position || dr <= ROT_TOL);
+        if report.goals_met(POS_TOL, if position { f64::INFINITY } else { ROT_TOL }) {
+            assert!(met, "false success: the independent FK gives {dp:.3e} m, {dr:.3e} rad ({})", report.brief());
+        }
+        ok += usize::from(met);
+    }
+    ok
+}
+
+#[test]
+fn the_independent_fk_matches_kinetiks_rigs() {
+    // Without this, a disagreement in convention would make every success look false.
+    let mut rng = SplitMix64::new(4);
+    for (rig, fk) in [(rigs::panda(), panda_fk as fn(&[f64]) -> M4), (rigs::ur5(), ur5_fk)] {
+        let tip = rig.link_id(rigs::TIP).unwrap();
+        let b = Problem::new(rig.clone()).bounds().clone();
+        let mut q = vec![0.0; rig.dof()];
+        for _ in 0..20 {
+            sample_within(&b, &mut rng, &mut q);
+            let (dp, dr) = errors(&fk(&q), &link_pose(&rig, tip, &q).unwrap());
+            assert!(dp < 1e-12 && dr < 1e-6, "{dp} {dr}");
+        }
+    }
+}
+
+// Floors: the measured rates with the defaults (docs/benchmarks.md, "Robust defaults": 100 % of
+// 2000 targets each), less a margin of one failure per 400 targets for other target sets.
+const ARM_TARGETS: usize = 400;
+const ARM_FLOOR: usize = ARM_TARGETS - 1;
+
+#[test]
+fn defaults_solve_panda_poses_from_the_zero_pose() {
+    let ok = arm_successes(rigs::panda(), panda_fk, false, ARM_TARGETS, 11);
+    assert!(ok >= ARM_FLOOR, "{ok}/{ARM_TARGETS}");
+}
+
+#[test]
+fn defaults_solve_panda_positions_from_the_zero_pose() {
+    let ok = arm_successes(rigs::panda(), panda_fk, true, ARM_TARGETS, 12);
+    assert!(ok >= ARM_FLOOR, "{ok}/{ARM_TARGETS}");
+}
+
+#[test]
+fn defaults_solve_ur5_poses_and_positions_from_the_zero_pose() {
+    let ok = arm_successes(rigs::ur5(), ur5_fk, false, ARM_TARGETS, 13);
+    assert!(ok >= ARM_FLOOR, "poses: {ok}/{ARM_TARGETS}");
+    let ok = arm_successes(rigs::ur5(), ur5_fk, true, ARM_TARGETS, 14);
+    assert!(ok >= ARM_FLOOR, "positions: {ok}/{ARM_TARGETS}");
+}
+
+const HUMANOID_TIPS: [&str; 4] = ["left_hand", "right_hand", "left_toe", "right_toe"];
+
+/// The humanoid with pose goals on hands and feet at FK of `q`.
+fn humanoid_problem(rig: &Rig, q: &[f64]) -> Problem {
+    let mut p = Problem::new(rig.clone());
+    for tip in HUMANOID_TIPS {
+        let link = rig.link_id(tip).unwrap();
+        p.add_goal(Goal::pose(link, link_pose(rig, link, q).unwrap())).unwrap();
+    }
+    p
+}
+
+#[test]
+fn defaults_solve_the_humanoid_cold_from_straight_limbs() {
+    // The zero pose has straight knees and elbows, on their limits: the singular start that
+    // stalled local methods (measured with the defaults: 999 of 1000 such targets solved).
+    let rig = rigs::humanoid();
+    let zero = rig.zero_pose();
+    let b = Problem::new(rig.clone()).bounds().clone();
+    assert!((0..rig.dof()).any(|i| zero[i] <= b.lower()[i] || zero[i] >= b.upper()[i]), "a limb on its limit");
+    let mut rng = SplitMix64::new(20261215);
+    let mut q = vec![0.0; rig.dof()];
+    let mut solver = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+    let (trials, mut ok) = (60, 0);
+    for _ in 0..trials {
+        sample_within(&b, &mut rng, &mut q);
+        let p = humanoid_problem(&rig, &q);
+        let r = solver.solve(&p, &zero).unwrap();
+        ok += usize::from(r.goals_met(POS_TOL, ROT_TOL) && p.bounds().contains(&r.q, 0.0));
+    }
+    assert!(ok >= trials - 2, "{ok}/{trials}");
+}
+
+#[test]
+fn tracking_the_humanoid_never_jumps_branches() {
+    // A smooth 120-frame path in joint space; targets are its FK. The tracker (eq. 23) with
+    // restarts near the last solution (RestartOrder::Near) must meet every frame, and no frame
+    // may move a joint by more than three times the path's largest step (a jump to another
+    // branch moves joints by about a radian: hundreds of times the path's 0.05 rad).
+    let rig = rigs::humanoid();
+    let b = Problem::new(rig.clone()).bounds().clone();
+    let frames = 120;
+    let mut rng = SplitMix64::new(5);
+    let phase: Vec<f64> = (0..rig.dof()).map(|_| rng.uniform(0.0, std::f64::consts::TAU)).collect();
+    let path: Vec<Vec<f64>> = (0..frames)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / frames as f64;
+            (0..rig.dof())
+                .map(|i| {
+                    let (l, u) = kinetik::sampling::sampling_range(&b, i);
+                    0.5 * (l + u) + 0.3 * 0.5 * (u - l) * (t + phase[i]).sin()
+                })
+                .collect()
+        })
+        .collect();
+    let path_step =
+        path.windows(2).flat_map(|w| w[0].iter().zip(&w[1]).map(|(a, c)| (a - c).abs())).fold(0.0, f64::max);
+    let p = humanoid_problem(&rig, &path[0]);
+    let restarts = RestartOptions { order: RestartOrder::Near, ..Default::default() };
+    let solver = SolverKind::Lm.build(&SolverConfig { restarts, options: None }).unwrap();
+    let mut tracker = Tracker::new(p, solver, &path[0], 1e-6).unwrap();
+    let mut prev = path[0].clone();
+    for (k, q) in path.iter().enumerate().skip(1) {
+        for (g, tip) in HUMANOID_TIPS.iter().enumerate() {
+            let link = rig.link_id(tip).unwrap();
+            tracker.set_target(kinetik::GoalId::from_index(g), link_pose(&rig, link, q).unwrap()).unwrap();
+        }
+        let r = tracker.step().unwrap();
+        assert!(r.goals_met(POS_TOL, ROT_TOL), "frame {k}: {}", r.brief());
+        let dq = r.q.iter().zip(&prev).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        assert!(
+            dq <= 3.0 * path_step,
+            "frame {k}: a joint moved {dq:.3} rad, the path's largest step is {path_step:.3}"
+        );
+        prev.clone_from(&r.q);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// The same input gives the same output: two solvers built from the defaults, and the
+    /// parallel batch on 1 and 2 threads, agree to the bit.
+    #[test]
+    fn defaults_are_deterministic(seed in any::<u64>(), count in 1usize..12) {
+        let rig = rigs::panda();
+        let tip = rig.link_id(rigs::TIP).unwrap();
+        let bounds = Problem::new(rig.clone()).bounds().clone();
+        let targets = reachable_targets(&rig, &bounds, tip, count, seed);
+        let solve_all = || {
+            let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+            targets.iter().map(|t| {
+                let mut p = Problem::new(rig.clone());
+                p.add_goal(Goal::pose(tip, *t)).unwrap();
+                s.solve(&p, &rig.zero_pose()).unwrap().q
+            }).collect::<Vec<_>>()
+        };
+        let (a, b) = (solve_all(), solve_all());
+        prop_assert_eq!(&a, &b);
+        let batch = |threads: usize| {
+            let init = || {
+                let mut p = Problem::new(rig.clone());
+                let id = p.add_goal(Goal::pose(tip, targets[0])).unwrap();
+                (p, id, SolverKind::Lm.build(&SolverConfig::default()).unwrap())
+            };
+            kinetik::batch::map_chunks(&targets, threads, init, |(p, id, s), _, t| {
+                p.set_goal_target(*id, *t).unwrap();
+                s.solve(p, &rig.zero_pose()).unwrap().q
+            })
+        };
+        prop_assert_eq!(&batch(1), &a);
+        prop_assert_eq!(&batch(2), &a);
+    }
+}
+
+/// Reference poses for the prior tests: a smooth family of Panda configurations inside the
+/// limits (the middle of each range plus a slow sinusoid).
+fn prior_poses(rig: &Rig) -> Vec<Vec<f64>> {
+    let b = Problem::new(rig.clone()).bounds().clone();
+    (0..40)
+        .map(|k| {
+            (0..rig.dof())
+                .map(|i| {
+                    let (l, u) = kinetik::sampling::sampling_range(&b, i);
+                    0.5 * (l + u) + 0.3 * 0.5 * (u - l) * (0.15 * k as f64 + i as f64).sin()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Solves position targets with the defaults, with `prior` (if any) in the problem: the
+/// successes (by the independent FK) and the median of `prior`'s own cost at the solutions.
+fn with_prior<T: kinetik::Term + Clone>(prior: &T, include: bool) -> (usize, usize, f64) {
+    let rig = rigs::panda();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig.clone());
+    let targets = reachable_targets(&rig, p.bounds(), tip, 200, 21);
+    let id = p.add_goal(Goal::position(tip, Point3::from(targets[0].translation.vector))).unwrap();
+    if include {
+        p.add_term(prior.clone()).unwrap();
+    }
+    let mut judge = Problem::new(rig.clone());
+    judge.add_term(prior.clone()).unwrap();
+    let mut ws = judge.workspace();
+    let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+    let (mut ok, mut costs) = (0, Vec::new());
+    for t in &targets {
+        p.set_goal_target(id, Isometry3::from_parts(t.translation, Default::default())).unwrap();
+        let r = s.solve(&p, &rig.zero_pose()).unwrap();
+        ok += usize::from(errors(&panda_fk(&r.q), t).0 <= POS_TOL && p.bounds().contains(&r.q, 0.0));
+        costs.push(judge.cost(&r.q, &mut ws).unwrap());
+    }
+    costs.sort_by(f64::total_cmp);
+    (ok, targets.len(), costs[costs.len() / 2])
+}
+
+#[test]
+fn priors_never_cost_a_reachable_goal_its_tolerance() {
+    // With the CLI's default prior weight (1e-3) the whole problem's minimum lies off the goals
+    // (0 % met before the goal-priority stage); the stage must meet every reachable goal while
+    // the prior still decides where on the goal's solution set the arm ends: its own cost at
+    // the solutions must be lower than where the solver lands without it.
+    let rig = rigs::panda();
+    let poses = prior_poses(&rig);
+    let nearest = kinetik::PosePrior::nearest(poses.clone(), 1e-3);
+    let gaussian = kinetik::GaussianPrior::from_samples(&poses, 1e-3, 1e-6).unwrap();
+    let check = |name: &str, (ok, n, with): (usize, usize, f64), (_, _, without): (usize, usize, f64)| {
+        assert!(ok >= n - 1, "{name}: {ok}/{n} reachable goals met");
+        assert!(with < 0.5 * without, "{name}: the prior no longer shapes the result ({with:.3e} vs {without:.3e})");
+    };
+    check("nearest", with_prior(&nearest, true), with_prior(&nearest, false));
+    check("gaussian", with_prior(&gaussian, true), with_prior(&gaussian, false));
+}
+
+#[test]
+fn restarts_sample_huge_finite_limits_without_overflow() {
+    // Limits of ±1e308 make hi − lo overflow; the sampler halves before subtracting, so every
+    // start (and the result) stays finite.
+    let rig = rigs::two_limb(1.0, 0.7).unwrap();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig);
+    p.add_goal(Goal::position(tip, Point3::new(5.0, 0.0, 0.0))).unwrap(); // unreachable: every restart runs
+    for d in 0..2 {
+        p.set_bounds(d, -1e308, 1e308).unwrap();
+    }
+    for order in [RestartOrder::Spread, RestartOrder::Near, RestartOrder::Uniform] {
+        let restarts = RestartOptions { order, max_restarts: 12, ..Default::default() };
+        let mut s = SolverKind::Lm.build(&SolverConfig { restarts, options: None }).unwrap();
+        let r = s.solve(&p, &[0.0, 0.0]).unwrap();
+        assert!(r.q.iter().all(|x| x.is_finite()) && r.final_cost.is_finite(), "{order:?}: {}", r.brief());
+        // The closest reach of the stretched arm: 5 − 1.7 (docs/design.md, "The two-limb arm").
+        assert!((r.max_position_error() - 3.3).abs() < 1e-6, "{order:?}: {}", r.brief());
+    }
+}
