@@ -348,3 +348,41 @@ fn restarts_sample_huge_finite_limits_without_overflow() {
         assert!((r.max_position_error() - 3.3).abs() < 1e-6, "{order:?}: {}", r.brief());
     }
 }
+
+/// Measured with the defaults: 36 of the 40 within 1e-6 m (2026-12-15). The other four end in
+/// a basin 0.149 mm farther (joint 5 on its limit), which none of the attempts kept for
+/// convergence lay in; the target is 99 %, not met yet (docs/benchmarks.md).
+const UNREACHABLE_FLOOR: usize = 36;
+
+#[test]
+fn unreachable_targets_end_at_the_closest_reach() {
+    // 40 position targets 1.5-1.9 m from the Panda's base (it reaches about 1.2 m), with the
+    // closest reach found by tests/reference/closest_reach.py: SciPy's bounded trust-region
+    // least squares from 60 starts on an independent DH FK. With the defaults, kinetik's result
+    // (its distance by this file's independent FK) must come within 1e-6 m of it.
+    let rig = rigs::panda();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/panda_closest_reach.csv")).unwrap();
+    let mut p = Problem::new(rig.clone());
+    let id = p.add_goal(Goal::position(tip, Point3::origin())).unwrap();
+    let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+    let (mut within, mut total, mut worst) = (0, 0, 0.0f64);
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let target = Isometry3::translation(v[0], v[1], v[2]);
+        p.set_goal_target(id, target).unwrap();
+        let r = s.solve(&p, &rig.zero_pose()).unwrap();
+        assert!(p.bounds().contains(&r.q, 0.0));
+        let (d, _) = errors(&panda_fk(&r.q), &target);
+        assert!(
+            d >= v[3] - 1e-9,
+            "closer than the reference's best ({d} < {}): the reference is not the minimum",
+            v[3]
+        );
+        worst = worst.max(d - v[3]);
+        within += usize::from(d <= v[3] + 1e-6);
+        total += 1;
+    }
+    println!("closest reach: {within}/{total} within 1e-6 m of the reference, worst excess {worst:.3e} m");
+    assert!(within >= UNREACHABLE_FLOOR, "{within}/{total} within 1e-6 m; worst excess {worst:.3e} m");
+}

@@ -240,10 +240,11 @@ impl Stagnation {
 /// `max_restarts` sampled starts while the result misses the tolerances and the time budget
 /// lasts, and leaves the best result (meets the tolerances, else the lower final cost) with the
 /// iteration and evaluation counts of all attempts added up and `restarts` set. Every attempt
-/// but the last may be abandoned early (see [`Solver::solve_attempt`]); when no attempt met the
-/// tolerances and the best was abandoned, the last attempt continues the best one instead of a
-/// fresh start, so the result converges to the closest reach that attempt leads to. A solve
-/// that the time budget ended without success says [`Termination::TimeBudget`].
+/// but the last few may be abandoned early (see [`Solver::solve_attempt`]); those last ones (an
+/// eighth of `max_restarts`, between 1 and 4) are kept for when no attempt met the tolerances:
+/// they continue the cheapest abandoned attempts to convergence instead of fresh starts, so an
+/// unreachable target's result is the closest reach of the best basins found. A solve that the
+/// time budget ended without success says [`Termination::TimeBudget`].
 ///
 /// Its buffers are reused across solves (no allocation once they have grown).
 #[derive(Debug, Clone)]
@@ -257,6 +258,7 @@ pub struct Restarting<S> {
     scratch: SolveReport,
     q_start: Vec<f64>,
     q_base: Vec<f64>,
+    tops: Candidates,
 }
 
 impl<S: Solver> Restarting<S> {
@@ -269,6 +271,7 @@ impl<S: Solver> Restarting<S> {
             scratch: SolveReport::default(),
             q_start: Vec::new(),
             q_base: Vec::new(),
+            tops: Candidates::default(),
         }
     }
 }
@@ -305,19 +308,33 @@ impl<S: Solver> Solver for Restarting<S> {
         q_start.clear();
         q_start.resize(problem.dof(), 0.0);
         let out_of_time = || self.time_budget.is_some_and(|b| started.elapsed() >= b);
+        // The last restarts are kept to let the best abandoned attempts converge, should no
+        // attempt meet the tolerances (an unreachable target's closest reach lies in the best
+        // of those basins, not in the first one to stagnate).
+        let polish = (restarts.max_restarts / 8).clamp(1, POLISH);
+        let explore = restarts.max_restarts - polish;
+        let tops = &mut self.tops;
+        tops.clear_candidates();
+        tops.offer(report);
         let mut used = 0;
-        while used < restarts.max_restarts && !restarts.is_success(report) && !out_of_time() {
+        while used < explore && !restarts.is_success(report) && !out_of_time() {
             used += 1;
-            let last = used == restarts.max_restarts;
-            if last && report.termination == Termination::Abandoned {
-                // Nothing met the goals (an unreachable target, or bad luck) and the best
-                // attempt was given up early: the last attempt lets it converge, so the result
-                // is the closest reach it leads to.
-                q_start.copy_from_slice(&report.q);
-            } else {
-                restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(true, true))?;
+            iters += scratch.iterations;
+            res_evals += scratch.residual_evaluations;
+            jac_evals += scratch.jacobian_evaluations;
+            tops.offer(scratch);
+            if better(restarts, scratch, report) {
+                std::mem::swap(report, scratch);
             }
-            self.inner.solve_attempt(problem, q_start, scratch, &attempt(!last, true))?;
+        }
+        let mut k = 0;
+        while used < restarts.max_restarts && !restarts.is_success(report) && !out_of_time() && k < tops.len() {
+            used += 1;
+            q_start.copy_from_slice(tops.q(k));
+            k += 1;
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(false, true))?;
             iters += scratch.iterations;
             res_evals += scratch.residual_evaluations;
             jac_evals += scratch.jacobian_evaluations;
@@ -335,6 +352,54 @@ impl<S: Solver> Solver for Restarting<S> {
         report.restarts = used;
         report.elapsed = started.elapsed();
         Ok(())
+    }
+}
+
+/// How many of the best abandoned attempts are let converge at most.
+const POLISH: usize = 4;
+
+/// The end points of the best abandoned attempts of a solve, by final cost (buffers reused).
+#[derive(Debug, Clone, Default)]
+struct Candidates {
+    costs: Vec<f64>,
+    qs: Vec<Vec<f64>>,
+    len: usize,
+}
+
+impl Candidates {
+    fn clear_candidates(&mut self) {
+        self.len = 0;
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn q(&self, k: usize) -> &[f64] {
+        &self.qs[k]
+    }
+
+    /// Keeps `r`'s end point if it was abandoned and is among the `POLISH` cheapest so far.
+    fn offer(&mut self, r: &SolveReport) {
+        if r.termination != Termination::Abandoned || !r.final_cost.is_finite() {
+            return;
+        }
+        if self.qs.len() < POLISH {
+            self.qs.resize_with(POLISH, Vec::new);
+            self.costs.resize(POLISH, f64::INFINITY);
+        }
+        let at = self.costs[..self.len].iter().position(|&c| r.final_cost < c).unwrap_or(self.len);
+        if at >= POLISH {
+            return;
+        }
+        let end = self.len.min(POLISH - 1);
+        // Shift the worse ones down by one slot (the last falls off), reusing its buffer.
+        self.qs[at..=end].rotate_right(1);
+        self.costs.copy_within(at..end, at + 1);
+        self.costs[at] = r.final_cost;
+        self.qs[at].clear();
+        self.qs[at].extend_from_slice(&r.q);
+        self.len = (self.len + 1).min(POLISH);
     }
 }
 
