@@ -206,7 +206,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         rotation_tolerance: a.rot_tol,
         // Tracking retries near the previous row's solution first, so a frame that misses its
         // warm solve does not jump to another branch.
-        order: if tracking { RestartOrder::Near } else { RestartOrder::Spread },
+        order: if tracking { RestartOrder::Near } else { RestartOrder::Uniform },
         ..Default::default()
     };
     // The library's defaults for this kind (a goal tolerance a tenth of the success

@@ -35,7 +35,7 @@ pub struct RestartOptions {
     /// than converging to it. `None` (the default) takes the solver's own measured rule
     /// (`kinetik_lm::STAGNATION`, `kinetik_gauss_newton::STAGNATION`; CCD never abandons).
     pub stagnation: Option<StagnationRule>,
-    /// Where the restarts start from. Default [`RestartOrder::Spread`].
+    /// Where the restarts start from. Default [`RestartOrder::Uniform`].
     pub order: RestartOrder,
 }
 
@@ -50,15 +50,18 @@ pub enum RestartOrder {
     /// a tenth of its range inside (a straight limb on its limit is a singular start from which
     /// a local method cannot tell which way to bend), then the centre of the limits, then
     /// samples in boxes around the start whose half-width doubles (an eighth, a quarter, a half
-    /// of each range, two samples each), then uniform samples within the bounds.
-    #[default]
+    /// of each range, two samples each), then uniform samples within the bounds. Measured
+    /// costlier than [`Uniform`](Self::Uniform) on cold solves, at the same success
+    /// (docs/benchmarks.md, "Robust defaults").
     Spread,
     /// Near the start first, for tracking, where a jump to another branch is worse than a
     /// slower frame: samples in boxes around the start whose half-width doubles from 1/32 of
     /// each range to a half (two samples each), then uniform samples within the bounds. The
     /// first attempt that meets the goals is thus the one from the smallest box that works.
     Near,
-    /// Uniform samples within the bounds from the first restart on.
+    /// Uniform samples within the bounds from the first restart on: the default, because it
+    /// measured cheapest at equal success on the arms and the humanoid.
+    #[default]
     Uniform,
 }
 
@@ -70,7 +73,7 @@ impl Default for RestartOptions {
             position_tolerance: 1e-4,
             rotation_tolerance: 1e-3,
             stagnation: None,
-            order: RestartOrder::Spread,
+            order: RestartOrder::Uniform,
         }
     }
 }
