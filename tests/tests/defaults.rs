@@ -349,10 +349,9 @@ fn restarts_sample_huge_finite_limits_without_overflow() {
     }
 }
 
-/// Measured with the defaults: 32 of the 40 within 1e-6 m (2026-12-15). The others end in a
-/// basin 0.149 mm farther (joint 5 on its limit), which none of the attempts kept for
-/// convergence lay in; the target is 99 %, not met yet (docs/benchmarks.md).
-const UNREACHABLE_FLOOR: usize = 32;
+/// The target, ≥ 99 % of them: all 40 (measured with the defaults, 2026-12-15; with
+/// fewer attempts kept back for convergence, the others ended in a basin 0.149 mm farther).
+const UNREACHABLE_FLOOR: usize = 40;
 
 #[test]
 fn unreachable_targets_end_at_the_closest_reach() {

@@ -243,8 +243,8 @@ impl Stagnation {
 /// `max_restarts` sampled starts while the result misses the tolerances and the time budget
 /// lasts, and leaves the best result (meets the tolerances, else the lower final cost) with the
 /// iteration and evaluation counts of all attempts added up and `restarts` set. Every attempt
-/// but the last few may be abandoned early (see [`Solver::solve_attempt`]); those last ones (an
-/// eighth of `max_restarts`, between 1 and 4) are kept for when no attempt met the tolerances:
+/// but the last few may be abandoned early (see [`Solver::solve_attempt`]); those last ones (a
+/// fifth of `max_restarts`, between 1 and 10) are kept for when no attempt met the tolerances:
 /// they continue the cheapest abandoned attempts to convergence instead of fresh starts, so an
 /// unreachable target's result is the closest reach of the best basins found. A solve that the
 /// time budget ended without success says [`Termination::TimeBudget`].
@@ -314,7 +314,7 @@ impl<S: Solver> Solver for Restarting<S> {
         // The last restarts are kept to let the best abandoned attempts converge, should no
         // attempt meet the tolerances (an unreachable target's closest reach lies in the best
         // of those basins, not in the first one to stagnate).
-        let polish = (restarts.max_restarts / 8).clamp(1, POLISH);
+        let polish = (restarts.max_restarts / 5).clamp(1, POLISH);
         let explore = restarts.max_restarts - polish;
         let tops = &mut self.tops;
         tops.clear_candidates();
@@ -358,8 +358,9 @@ impl<S: Solver> Solver for Restarting<S> {
     }
 }
 
-/// How many of the best abandoned attempts are let converge at most.
-const POLISH: usize = 4;
+/// How many of the best abandoned attempts are let converge at most (docs/benchmarks.md,
+/// "Robust defaults", has the measurement that chose it).
+const POLISH: usize = 10;
 
 /// The end points of the best abandoned attempts of a solve, by final cost (buffers reused).
 #[derive(Debug, Clone, Default)]
