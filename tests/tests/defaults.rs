@@ -385,3 +385,70 @@ fn unreachable_targets_end_at_the_closest_reach() {
     println!("closest reach: {within}/{total} within 1e-6 m of the reference, worst excess {worst:.3e} m");
     assert!(within >= UNREACHABLE_FLOOR, "{within}/{total} within 1e-6 m; worst excess {worst:.3e} m");
 }
+
+/// Loads `file` from kinetik-urdf's test data as the chain `base` → `tip`.
+fn urdf_chain(file: &str, base: &str, tip: &str) -> Rig {
+    let path = format!("{}/../crates/kinetik-urdf/tests/data/{file}", env!("CARGO_MANIFEST_DIR"));
+    kinetik::urdf::load_file(path, &Default::default()).unwrap().chain(base, tip).unwrap()
+}
+
+/// xArm7-like flange pose: the modified-DH table the URDF's comment gives, multiplied out here
+/// independently of the URDF's joint origins.
+fn xarm7_fk(q: &[f64]) -> M4 {
+    const A: [f64; 7] = [0.0, 0.0, 0.0, 0.0525, 0.0775, 0.0, 0.076];
+    const D: [f64; 7] = [0.267, 0.0, 0.293, 0.0, 0.3425, 0.0, 0.097];
+    const AL: [f64; 7] = [0.0, -FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2];
+    let mut t = trans(0.0, 0.0);
+    for i in 0..7 {
+        t = mul(&t, &mul(&mul(&rot_x(AL[i]), &trans(A[i], 0.0)), &mul(&rot_z(q[i]), &trans(0.0, D[i]))));
+    }
+    t
+}
+
+#[test]
+fn the_xarm7_like_urdf_is_its_dh_table() {
+    // The URDF's joint origins were derived from the table by hand: they must agree with it.
+    let rig = urdf_chain("xarm7_like.urdf", "link_base", "link_eef");
+    let tip = rig.link_id("link_eef").unwrap();
+    let b = Problem::new(rig.clone()).bounds().clone();
+    let mut rng = SplitMix64::new(8);
+    let mut q = vec![0.0; rig.dof()];
+    for _ in 0..50 {
+        sample_within(&b, &mut rng, &mut q);
+        let (dp, dr) = errors(&xarm7_fk(&q), &link_pose(&rig, tip, &q).unwrap());
+        assert!(dp < 1e-12 && dr < 1e-6, "{dp} {dr}");
+    }
+}
+
+#[test]
+fn defaults_solve_urdf_arms_with_fixed_flange_and_tool_frames() {
+    // Descriptions as real robots are written: fixed world, flange and tool frames around the
+    // chain. Targets are FK of seeded configurations within the limits (reachable); success is
+    // the report's, within the limits. Measured with the defaults: 2000 of 2000 for each
+    // (docs/benchmarks.md, "Robust defaults"); the floor allows one miss in 300.
+    for (file, base, tip) in [
+        ("panda.urdf", "panda_link0", "panda_hand_tcp"),
+        ("ur5.urdf", "base_link", "tool0"),
+        ("xarm7_like.urdf", "link_base", "link_tcp"),
+    ] {
+        let rig = urdf_chain(file, base, tip);
+        let link = rig.link_id(tip).unwrap();
+        for position in [false, true] {
+            let mut p = Problem::new(rig.clone());
+            let targets = reachable_targets(&rig, p.bounds(), link, 300, 31);
+            let goal = |t: &Isometry3<f64>| {
+                if position { Goal::position(link, Point3::from(t.translation.vector)) } else { Goal::pose(link, *t) }
+            };
+            let id = p.add_goal(goal(&targets[0])).unwrap();
+            let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+            let mut ok = 0;
+            for t in &targets {
+                p.set_goal_target(id, *t).unwrap();
+                let r = s.solve(&p, &rig.zero_pose()).unwrap();
+                let rot = if position { f64::INFINITY } else { ROT_TOL };
+                ok += usize::from(r.goals_met(POS_TOL, rot) && p.bounds().contains(&r.q, 0.0));
+            }
+            assert!(ok >= 299, "{file} ({}): {ok}/300", if position { "position" } else { "pose" });
+        }
+    }
+}
