@@ -452,3 +452,28 @@ fn defaults_solve_urdf_arms_with_fixed_flange_and_tool_frames() {
         }
     }
 }
+
+#[test]
+fn the_goal_priority_stage_keeps_the_iteration_cap() {
+    // Regression: the stage continued a capped attempt with a fresh budget, so a solve with a
+    // prior ran up to twice `max_iterations` per attempt (17 for a cap of 3 × 3 attempts).
+    let rig = rigs::panda();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig.clone());
+    let targets = reachable_targets(&rig, p.bounds(), tip, 100, 41);
+    let id = p.add_goal(Goal::position(tip, Point3::origin())).unwrap();
+    p.add_term(kinetik::PosePrior::nearest(prior_poses(&rig), 1e-3)).unwrap();
+    let restarts = RestartOptions { max_restarts: 2, ..Default::default() };
+    let options = kinetik::SolverOptions { max_iterations: 3, ..SolverKind::Lm.options_for(&restarts) };
+    let mut s = SolverKind::Lm.build(&SolverConfig { options: Some(options), restarts }).unwrap();
+    for t in &targets {
+        p.set_goal_target(id, *t).unwrap();
+        let r = s.solve(&p, &rig.zero_pose()).unwrap();
+        assert!(
+            r.iterations <= 3 * (1 + r.restarts),
+            "{} iterations over {} attempts of at most 3",
+            r.iterations,
+            1 + r.restarts
+        );
+    }
+}

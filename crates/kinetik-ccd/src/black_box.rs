@@ -70,7 +70,7 @@ pub fn minimize_black_box(
     } else if f0 <= options.solver.cost_tolerance {
         (Termination::CostTolerance, 0, f0)
     } else {
-        iterate(&mut sweeps, f0, &stop, &mut Stagnation::new(StagnationRule::OFF, 0.0), None)
+        iterate(&mut sweeps, f0, 0, &stop, &mut Stagnation::new(StagnationRule::OFF, 0.0), None)
     };
     Ok(BlackBoxReport {
         termination,

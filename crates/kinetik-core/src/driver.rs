@@ -218,7 +218,7 @@ pub fn drive<M: Method + ?Sized>(
         let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
         let history = options.record_history.then_some(&mut report.history);
         let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
-        iterate(&mut driven, f0, &stop, &mut stagnation, history)
+        iterate(&mut driven, f0, 0, &stop, &mut stagnation, history)
     };
     // The goal-priority stage: where the goal tolerance is set and the whole problem's minimum
     // misses it (a prior or regulariser pulling the goals off), continue from there on the
@@ -227,6 +227,7 @@ pub fn drive<M: Method + ?Sized>(
     let goal_stage = options.goal_tolerance.is_some()
         && method.honours_goals_only()
         && problem.goal_count() < problem.block_count()
+        && iterations < options.max_iterations
         && !matches!(termination, Termination::GoalTolerance | Termination::NumericalFailure | Termination::TimeBudget)
         && !stop.goals_met(problem, &method.workspace().kinematics);
     if goal_stage {
@@ -243,9 +244,10 @@ pub fn drive<M: Method + ?Sized>(
         let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
         let history = options.record_history.then_some(&mut report.history);
         let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
-        let (t, it, _) = iterate(&mut driven, f1, &stop, &mut stagnation, history);
+        // The stage shares the attempt's iteration cap: it continues the count.
+        let (t, it, _) = iterate(&mut driven, f1, iterations, &stop, &mut stagnation, history);
         termination = t;
-        iterations += it;
+        iterations = it;
         // The report's cost is the whole problem's, at the point the stage ended.
         report.q.clear();
         report.q.extend_from_slice(method.q());
@@ -297,9 +299,10 @@ pub trait Iterate {
     }
 }
 
-/// The loop every solver runs: iterate from cost `f0` until a test of `stop` passes, the
+/// The loop every solver runs: iterate from cost `f0`, after `done` iterations of the same
+/// attempt (they count towards the iteration cap), until a test of `stop` passes, the
 /// iteration stalls or fails, or `stagnation` fires; push one record per iteration to `history`
-/// if given. Returns why it stopped, the iterations run and the final cost.
+/// if given. Returns why it stopped, the iterations run in all and the final cost.
 ///
 /// After each iteration, in order: a non-finite cost stops with
 /// [`Termination::NumericalFailure`], then the goal tolerance, the cost, decrease and step tests,
@@ -307,12 +310,13 @@ pub trait Iterate {
 pub fn iterate(
     it: &mut impl Iterate,
     f0: f64,
+    done: usize,
     stop: &StopRule<'_>,
     stagnation: &mut Stagnation,
     mut history: Option<&mut Vec<IterationRecord>>,
 ) -> (Termination, usize, f64) {
     let mut f = f0;
-    let mut iteration = 0;
+    let mut iteration = done;
     stagnation.push(f);
     let termination = loop {
         let (record, stalled) = match it.next_iter(f) {
