@@ -477,3 +477,19 @@ fn the_goal_priority_stage_keeps_the_iteration_cap() {
         );
     }
 }
+
+#[test]
+fn solvers_that_never_abandon_use_every_restart() {
+    // Regression: the restarts kept back to continue abandoned attempts went unused for CCD
+    // (which never abandons), so `max_restarts: 2` ran one restart.
+    let rig = rigs::two_limb(1.0, 0.7).unwrap();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig);
+    p.add_goal(Goal::position(tip, Point3::new(5.0, 1.0, 0.0))).unwrap(); // unreachable: never a success
+    for restarts in [1, 2, 7] {
+        let config =
+            SolverConfig { restarts: RestartOptions { max_restarts: restarts, ..Default::default() }, options: None };
+        let r = SolverKind::Ccd.build(&config).unwrap().solve(&p, &[0.3, 0.2]).unwrap();
+        assert_eq!(r.restarts, restarts, "{}", r.brief());
+    }
+}

@@ -345,6 +345,21 @@ impl<S: Solver> Solver for Restarting<S> {
                 std::mem::swap(report, scratch);
             }
         }
+        // Kept-back restarts that found no abandoned attempt to continue (a solver that never
+        // abandons, such as CCD or a backend) are ordinary fresh restarts, the last one run to
+        // its end.
+        while used < restarts.max_restarts && !restarts.is_success(report) && !out_of_time() {
+            used += 1;
+            let last = used == restarts.max_restarts;
+            restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(!last, true))?;
+            iters += scratch.iterations;
+            res_evals += scratch.residual_evaluations;
+            jac_evals += scratch.jacobian_evaluations;
+            if better(restarts, scratch, report) {
+                std::mem::swap(report, scratch);
+            }
+        }
         if !restarts.is_success(report) && out_of_time() {
             report.termination = Termination::TimeBudget;
         }
