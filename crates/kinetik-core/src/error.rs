@@ -143,6 +143,25 @@ pub enum Error {
         /// Its quaternion's norm.
         norm: f64,
     },
+    /// A length (an origin, a prismatic limit or value, a target coordinate) beyond
+    /// [`LENGTH_LIMIT`](crate::LENGTH_LIMIT), where kinematics and costs would overflow.
+    #[error("{what} is {value:e}, beyond the representable range ±{limit:e}")]
+    OutOfRange {
+        /// Which value, e.g. `origin x of joint `elbow``.
+        what: String,
+        /// The value.
+        value: f64,
+        /// The largest magnitude allowed.
+        limit: f64,
+    },
+    /// A rig with more parameters than [`MAX_DOF`](crate::MAX_DOF).
+    #[error("the rig has {dof} joint parameters; kinetik handles at most {max}")]
+    TooManyDofs {
+        /// How many the rig would have.
+        dof: usize,
+        /// The cap.
+        max: usize,
+    },
     /// A problem with no residual at all (no goal and no term).
     #[error("the problem has no terms")]
     EmptyProblem,
@@ -157,6 +176,15 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 /// Returns an error naming `what` if `v` is not finite.
 pub(crate) fn check_finite(what: impl FnOnce() -> String, v: f64) -> Result<()> {
     if v.is_finite() { Ok(()) } else { Err(Error::NonFinite { what: what(), value: v }) }
+}
+
+/// Returns an error naming `what` unless `v` is finite and within ±[`LENGTH_LIMIT`](crate::LENGTH_LIMIT).
+pub(crate) fn check_length(what: impl Fn() -> String, v: f64) -> Result<()> {
+    check_finite(&what, v)?;
+    if v.abs() > crate::LENGTH_LIMIT {
+        return Err(Error::OutOfRange { what: what(), value: v, limit: crate::LENGTH_LIMIT });
+    }
+    Ok(())
 }
 
 /// Checks every entry of a slice is finite, naming the first that is not as `name[i]`.

@@ -163,7 +163,20 @@ pub fn check_q(rig: &Rig, q: &[f64]) -> Result<()> {
     if q.len() != rig.dof() {
         return Err(Error::WrongLength { what: "θ".into(), expected: rig.dof(), got: q.len() });
     }
-    check_all_finite("θ", q)
+    check_all_finite("θ", q)?;
+    // A prismatic parameter is a length: keep it where the kinematics stays finite.
+    for (i, &v) in q.iter().enumerate() {
+        if v.abs() > crate::LENGTH_LIMIT
+            && rig.dof_joint(i).is_some_and(|j| matches!(j.kind, crate::JointKind::Prismatic { .. }))
+        {
+            return Err(Error::OutOfRange {
+                what: format!("θ[{i}] (prismatic)"),
+                value: v,
+                limit: crate::LENGTH_LIMIT,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Forward kinematics of one link, allocating a fresh workspace: for one-off queries and tests.

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::error::{Error, Result, check_finite};
+use crate::error::{Error, Result, check_finite, check_length};
 
 /// Index of a link in a [`Rig`]. Link 0 is the root.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -413,6 +413,10 @@ impl RigBuilder {
             }
             child_of.insert(j.child.as_str(), i);
         }
+        let dof = joints.iter().filter(|j| j.kind.is_movable() && j.mimic.is_none()).count();
+        if dof > crate::MAX_DOF {
+            return Err(Error::TooManyDofs { dof, max: crate::MAX_DOF });
+        }
         for j in &joints {
             if j.parent != root && !child_of.contains_key(j.parent.as_str()) {
                 return Err(Error::UnknownParent { joint: j.name.clone(), parent: j.parent.clone() });
@@ -457,8 +461,8 @@ impl RigBuilder {
                 Actuation::None
             };
             let kind = match spec.kind {
-                JointKind::Revolute { axis } => JointKind::Revolute { axis: Unit::new_normalize(axis.into_inner()) },
-                JointKind::Prismatic { axis } => JointKind::Prismatic { axis: Unit::new_normalize(axis.into_inner()) },
+                JointKind::Revolute { axis } => JointKind::Revolute { axis: unit_axis(spec, &axis)? },
+                JointKind::Prismatic { axis } => JointKind::Prismatic { axis: unit_axis(spec, &axis)? },
                 JointKind::Fixed => JointKind::Fixed,
             };
             out_joints.push(Joint {
@@ -501,7 +505,7 @@ fn validate_spec(j: &JointSpec) -> Result<()> {
     let t = j.origin.translation.vector;
     let r = j.origin.rotation.coords;
     for (c, v) in ["x", "y", "z"].iter().zip(t.iter()) {
-        check_finite(|| format!("origin {c} of joint `{}`", j.name), *v)?;
+        check_length(|| format!("origin {c} of joint `{}`", j.name), *v)?;
     }
     for v in r.iter() {
         check_finite(|| format!("origin rotation of joint `{}`", j.name), *v)?;
@@ -509,17 +513,37 @@ fn validate_spec(j: &JointSpec) -> Result<()> {
     crate::error::check_unit_quaternion(&format!("origin of joint `{}`", j.name), &j.origin.rotation)?;
     match j.kind {
         JointKind::Revolute { axis } | JointKind::Prismatic { axis } => {
-            let n = axis.into_inner().norm();
-            if !n.is_finite() || n < 1e-9 {
-                return Err(Error::ZeroAxis { joint: j.name.clone() });
-            }
+            unit_axis(j, &axis)?;
         }
         JointKind::Fixed => {}
     }
-    if let Some(l) = j.limits
-        && !crate::error::valid_interval(l.lower, l.upper)
-    {
-        return Err(Error::InvalidLimits { joint: j.name.clone(), lower: l.lower, upper: l.upper });
+    if let Some(l) = j.limits {
+        if !crate::error::valid_interval(l.lower, l.upper) {
+            return Err(Error::InvalidLimits { joint: j.name.clone(), lower: l.lower, upper: l.upper });
+        }
+        // A prismatic joint's limits are lengths; a revolute joint's may be anything (±1e308 is
+        // "unlimited", and the sampler copes with it).
+        if matches!(j.kind, JointKind::Prismatic { .. }) {
+            for (end, v) in [("lower", l.lower), ("upper", l.upper)] {
+                if v.is_finite() {
+                    check_length(|| format!("{end} limit of prismatic joint `{}`", j.name), v)?;
+                }
+            }
+        }
+    }
+    if let (JointKind::Prismatic { .. }, Some((_, m, offset))) = (j.kind, &j.mimic) {
+        check_length(|| format!("mimic offset of prismatic joint `{}`", j.name), *offset)?;
+        check_length(|| format!("mimic multiplier of prismatic joint `{}`", j.name), *m)?;
     }
     Ok(())
+}
+
+/// The joint's axis normalised without overflow (`0 1e200 1e200` is a fine direction); a zero,
+/// tiny (below 1e-9) or non-finite axis is an error.
+fn unit_axis(j: &JointSpec, axis: &Unit<Vector3<f64>>) -> Result<Unit<Vector3<f64>>> {
+    let v = axis.as_ref();
+    match crate::numeric::normalize3(v) {
+        Some(u) if crate::numeric::norm3(v) >= 1e-9 => Ok(u),
+        _ => Err(Error::ZeroAxis { joint: j.name.clone() }),
+    }
 }

@@ -203,12 +203,15 @@ proptest! {
     fn one_bad_joint_is_a_typed_error(axis in [wild(), wild(), wild()], xyz in [wild(), wild(), wild()], l in wild(), u in wild(), m in wild(), o in wild()) {
         let build = |s: JointSpec| no_panic("build", || Rig::builder("base").joint(JointSpec::new("a", "base", "l1", JointKind::revolute(Vector3::z()))).joint(s).build());
         let axis_v = Vector3::from(axis);
-        let axis_ok = axis_v.norm().is_finite() && axis_v.norm() >= 1e-9;
+        // The axis is normalised without overflow: any finite axis of length ≥ 1e-9 is fine
+        // (the reference length is computed in scaled form, independently of the builder).
+        let big = axis_v.amax();
+        let axis_ok = axis_v.iter().all(|v| v.is_finite()) && big > 0.0 && big * (axis_v / big).norm() >= 1e-9;
         let r = build(JointSpec::new("j", "l1", "l2", JointKind::prismatic(axis_v)));
         assert_eq!(r.is_ok(), axis_ok, "axis {:?}: {:?}", axis, r);
         if !axis_ok { assert!(matches!(r, Err(Error::ZeroAxis { .. })), "{:?}", r); }
 
-        let xyz_ok = xyz.iter().all(|v| v.is_finite());
+        let xyz_ok = xyz.iter().all(|v| v.is_finite() && v.abs() <= kinetik_core::LENGTH_LIMIT);
         let r = build(JointSpec::new("j", "l1", "l2", JointKind::Fixed).at(xyz[0], xyz[1], xyz[2]));
         assert_eq!(r.is_ok(), xyz_ok, "origin {:?}: {:?}", xyz, r);
 
@@ -250,7 +253,7 @@ proptest! {
             assert_rig_sane(&rig);
         }
         let r = no_panic("serial_chain", || rigs::serial_chain(n, len, planar));
-        assert_eq!(r.is_ok(), n >= 1 && len.is_finite(), "serial_chain({n}, {len}): {:?}", r.as_ref().err());
+        assert_eq!(r.is_ok(), n >= 1 && len.is_finite() && len.abs() <= kinetik_core::LENGTH_LIMIT, "serial_chain({n}, {len}): {:?}", r.as_ref().err());
         if let Ok(rig) = no_panic("two_limb", || rigs::two_limb(a, b)) {
             assert!(a.is_finite() && b.is_finite());
             assert_rig_sane(&rig);
@@ -368,10 +371,12 @@ proptest! {
         if let Some(w) = w { g = g.with_weight(w); weights.push(w); }
         if let Some(wp) = wp { g = g.with_position_weights(Vector3::from(wp)); weights.extend(wp); }
         if let Some(wr) = wr { g = g.with_rotation_weights(Vector3::from(wr)); weights.extend(wr); }
+        // Every translation (the target's, the tool's) must lie within ±LENGTH_LIMIT.
+        let in_range = |x: &Isometry3<f64>| x.translation.vector.iter().all(|v| v.abs() <= kinetik_core::LENGTH_LIMIT);
         let target_ok = match kind {
-            0 => t.translation.vector.iter().all(|v| v.is_finite()),
+            0 => t.translation.vector.iter().all(|v| v.is_finite()) && in_range(&t),
             1 => t.rotation.coords.iter().all(|v| v.is_finite()),
-            _ => finite_iso(&t),
+            _ => finite_iso(&t) && in_range(&t),
         };
         // The whole-goal weight multiplies the per-axis ones: their product must stay finite too.
         let whole = w.unwrap_or(1.0);
@@ -379,6 +384,7 @@ proptest! {
         let valid = link < rig.link_count()
             && target_ok
             && finite_iso(&tl)
+            && in_range(&tl)
             && weights.iter().all(|w| w.is_finite() && *w >= 0.0)
             && products_finite;
         let r = no_panic("add_goal", || p.add_goal(g));
@@ -389,7 +395,7 @@ proptest! {
             }
             let nt = iso(&new_target);
             let r = no_panic("set_goal_target", || p.set_goal_target(id, nt));
-            assert_eq!(r.is_ok(), finite_iso(&nt), "set_goal_target: {:?}", r);
+            assert_eq!(r.is_ok(), finite_iso(&nt) && in_range(&nt), "set_goal_target: {:?}", r);
             assert!(p.set_goal_target(GoalId::from_index(other_id + 1), nt).is_err());
         }
     }
@@ -726,8 +732,51 @@ fn a_non_unit_rotation_is_rejected() {
 #[test]
 fn mid_pose_of_huge_limits_is_finite() {
     let rig = Rig::builder("base")
-        .joint(JointSpec::new("j", "base", "l1", JointKind::prismatic(Vector3::x())).limits(1e308, f64::MAX))
+        .joint(JointSpec::new("j", "base", "l1", JointKind::revolute(Vector3::x())).limits(1e308, f64::MAX))
         .build()
         .unwrap();
     assert!(rig.mid_pose()[0].is_finite(), "mid pose {:?}", rig.mid_pose());
+}
+
+/// Lengths beyond LENGTH_LIMIT (issue 12): a prismatic limit, an origin, a prismatic θ and a
+/// target coordinate are typed errors that name the value; a revolute limit of 1e308 is fine.
+#[test]
+fn lengths_beyond_the_range_are_typed_errors() {
+    let prismatic = |lo: f64, hi: f64| {
+        Rig::builder("base")
+            .joint(JointSpec::new("j", "base", "l1", JointKind::prismatic(Vector3::x())).limits(lo, hi))
+            .build()
+    };
+    assert!(matches!(prismatic(-1e308, 1e308), Err(Error::OutOfRange { .. })));
+    assert!(prismatic(-1e100, 1e100).is_ok());
+    assert!(prismatic(f64::NEG_INFINITY, f64::INFINITY).is_ok(), "unlimited is not a length");
+    let far =
+        Rig::builder("base").joint(JointSpec::new("j", "base", "l1", JointKind::Fixed).at(0.0, 2e100, 0.0)).build();
+    assert!(matches!(&far, Err(Error::OutOfRange { what, .. }) if what.contains("origin y")), "{far:?}");
+    let rig = prismatic(f64::NEG_INFINITY, f64::INFINITY).unwrap();
+    assert!(matches!(kinetik_core::kinematics::check_q(&rig, &[1e101]), Err(Error::OutOfRange { .. })));
+    let tip = rig.link_id("l1").unwrap();
+    let mut p = Problem::new(rig);
+    assert!(matches!(p.add_goal(Goal::position(tip, Point3::new(1.3e154, 0.0, 0.0))), Err(Error::OutOfRange { .. })));
+    let id = p.add_goal(Goal::position(tip, Point3::new(1.0, 0.0, 0.0))).unwrap();
+    assert!(matches!(p.set_goal_target(id, Isometry3::translation(0.0, 0.0, -1e308)), Err(Error::OutOfRange { .. })));
+}
+
+/// A rig over MAX_DOF parameters is refused when built (before any n × n matrix exists).
+#[test]
+fn too_many_dofs_is_a_typed_error() {
+    let chain = |n: usize| {
+        let mut b = Rig::builder("l0");
+        for i in 0..n {
+            b.push(JointSpec::new(
+                format!("j{i}"),
+                format!("l{i}"),
+                format!("l{}", i + 1),
+                JointKind::revolute(Vector3::z()),
+            ));
+        }
+        b.build()
+    };
+    assert!(chain(kinetik_core::MAX_DOF).is_ok());
+    assert!(matches!(chain(kinetik_core::MAX_DOF + 1), Err(Error::TooManyDofs { .. })));
 }

@@ -4,7 +4,7 @@
 use nalgebra::{DMatrixViewMut, Isometry3, Point3, UnitQuaternion, Vector3};
 
 use super::{EvalContext, Term};
-use crate::error::{Result, check_finite, check_weight};
+use crate::error::{Result, check_finite, check_length, check_weight};
 use crate::rig::{LinkId, Rig};
 use crate::so3;
 
@@ -162,7 +162,7 @@ impl Goal {
     pub fn error_of(&self, x: &Isometry3<f64>) -> GoalError {
         let mut e = GoalError::default();
         if self.has_position() {
-            e.position = (x.translation.vector - self.target.translation.vector).norm();
+            e.position = crate::numeric::norm3(&(x.translation.vector - self.target.translation.vector));
         }
         if self.has_rotation() {
             e.rotation = so3::log(&(x.rotation * self.target.rotation.inverse())).norm();
@@ -219,6 +219,9 @@ impl Goal {
 fn check_isometry(what: &str, x: &Isometry3<f64>) -> Result<()> {
     for (i, v) in x.translation.vector.iter().chain(x.rotation.coords.iter()).enumerate() {
         check_finite(|| format!("{what} ({})", ["x", "y", "z", "qx", "qy", "qz", "qw"][i]), *v)?;
+    }
+    for (i, v) in x.translation.vector.iter().enumerate() {
+        check_length(|| format!("{what} ({})", ["x", "y", "z"][i]), *v)?;
     }
     crate::error::check_unit_quaternion(what, &x.rotation)
 }
