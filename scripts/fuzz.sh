@@ -40,6 +40,7 @@ seed_corpus() {
   printf 'x,y,z,qw,qx,qy,qz\n0.3,0,0.5,0,1,0,0\n0.3,0.1,0.5,0,1,0,0\n' > fuzz/corpus/csv/targets.csv
   printf 'hand.x,hand.y,hand.z,hand.qw,hand.qx,hand.qy,hand.qz\r\n1,2,3,1,0,0,0\r\n' > fuzz/corpus/csv/prefixed.csv
   printf 'q0,q1\n"1",2\n,\n' > fuzz/corpus/csv/quoted.csv
+  printf 'x,y,z,qw,qx,qy,qz\n1.3e154,0,-1e308,1e160,0,0,0\n1e100,1e-320,0,0,1e300,1e300,0\n' > fuzz/corpus/csv/huge.csv
 }
 
 libfuzzer() {

@@ -1,5 +1,5 @@
 //! The `kinetik` CLI's CSV reader (crates/kinetik-cli/src/csvio.rs, compiled in here since the
-//! CLI is a binary crate): bytes → a file → `Table::read`, then every accessor the commands use.
+//! CLI is a binary crate): bytes → a file → `CsvStream` chunks, then every accessor the commands use.
 //! Any input must give `Ok` or a `CliError`, never a panic.
 #![no_main]
 
@@ -29,16 +29,33 @@ fuzz_target!(|data: &[u8]| {
     }
     PATH.with(|path| {
         std::fs::write(path, data).expect("write the input file");
-        let Ok(t) = csvio::Table::read(path) else { return };
-        let _ = t.len();
-        for n in [0, 2, 7] {
-            let _ = t.joint_values(n);
+        // Read as the commands do: in chunks (of 3 rows here, so chunk edges are exercised).
+        let Ok(mut stream) = csvio::CsvStream::open(path) else { return };
+        loop {
+            let Ok(t) = stream.next_table(3) else { return };
+            if t.len() == 0 {
+                break;
+            }
+            for n in [0, 2, 7] {
+                if let Ok(rows) = t.joint_values(n) {
+                    assert!(rows.iter().flatten().all(|v| v.is_finite()));
+                }
+            }
+            for prefix in ["", "hand."] {
+                for rot in [true, false] {
+                    // An accepted frame is finite, within the length range, and a unit rotation
+                    // (issue 12: 1.3e154 and (1e160, 0, 0, 0) slipped through or were refused).
+                    if let Ok(frames) = t.frames(prefix, rot) {
+                        for f in frames {
+                            let p = f.translation.vector;
+                            assert!(p.iter().all(|v| v.is_finite() && v.abs() <= kinetik::kinetik_core::LENGTH_LIMIT));
+                            assert!((f.rotation.coords.norm() - 1.0).abs() < 1e-12);
+                        }
+                    }
+                }
+            }
+            let _ = t.numbers(&["x".to_owned(), "q0".to_owned()]);
+            let _ = t.column("qw");
         }
-        for prefix in ["", "hand."] {
-            let _ = t.frames(prefix, true);
-            let _ = t.frames(prefix, false);
-        }
-        let _ = t.numbers(&["x".to_owned(), "q0".to_owned()]);
-        let _ = t.column("qw");
     });
 });

@@ -1,15 +1,136 @@
-//! CSV in and out with the `csv` crate: header-aware reading with errors that name the file,
-//! line and column, and atomic writing (a temporary file in the target's folder, renamed into
-//! place at the end), so a failed run never leaves a partial file nor touches an existing one.
+//! CSV input with the `csv` crate: header-aware reading in bounded chunks, with errors that name
+//! the file, line and column, and caps that refuse hostile input before it is held in memory.
+//!
+//! The caps ([`MAX_LINE_BYTES`], [`MAX_FIELDS`]) bound what one row can cost: a file with no line
+//! break (`/dev/zero`) is refused after 1 MiB instead of read whole. Messages quote at most
+//! [`QUOTE_CHARS`] characters of any field ([`excerpt`]).
 
-use std::io::Write;
+use std::io::Read;
 use std::path::Path;
 
+use kinetik::kinetik_core::{LENGTH_LIMIT, numeric};
 use kinetik::nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
 use crate::CliError;
 
-/// A CSV file read whole: its header and records, with each record's line number.
+/// The longest line a CSV input may have: 1 MiB (a row of 2000 joint values needs about 50 KB).
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+/// The most columns a CSV input may have.
+pub const MAX_FIELDS: usize = 10_000;
+/// How much of a field an error message quotes.
+pub const QUOTE_CHARS: usize = 40;
+
+/// `s` as a message quotes it: whole if short, else its first [`QUOTE_CHARS`] characters and its
+/// length, so that a 10 MB field does not become a 10 MB error line.
+pub fn excerpt(s: &str) -> String {
+    if s.chars().count() <= QUOTE_CHARS {
+        s.to_owned()
+    } else {
+        let head: String = s.chars().take(QUOTE_CHARS).collect();
+        format!("{head}… ({} bytes)", s.len())
+    }
+}
+
+/// A whole message cut to 400 characters (clap quotes the offending argument whole).
+pub fn excerpt_long(s: &str) -> String {
+    if s.chars().count() <= 10 * QUOTE_CHARS {
+        s.to_owned()
+    } else {
+        let head: String = s.chars().take(10 * QUOTE_CHARS).collect();
+        format!("{head}… ({} bytes)", s.len())
+    }
+}
+
+/// A line over [`MAX_LINE_BYTES`], as an I/O error from [`Capped`].
+#[derive(Debug)]
+struct LineTooLong {
+    line: u64,
+}
+
+impl std::fmt::Display for LineTooLong {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: a line longer than {MAX_LINE_BYTES} bytes (the limit)", self.line)
+    }
+}
+
+impl std::error::Error for LineTooLong {}
+
+/// A reader that fails once a line grows past [`MAX_LINE_BYTES`] (quoted line breaks count as
+/// line breaks here: the cap is on bytes between any two).
+struct Capped<R> {
+    inner: R,
+    line: u64,
+    run: usize,
+}
+
+impl<R: Read> Read for Capped<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if b == b'\n' {
+                self.line += 1;
+                self.run = 0;
+            } else {
+                self.run += 1;
+                if self.run > MAX_LINE_BYTES {
+                    return Err(std::io::Error::new(std::io::ErrorKind::InvalidData, LineTooLong { line: self.line }));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// A CSV file read a chunk of rows at a time: the header once, then [`Table`]s of at most the
+/// asked number of rows, in order, so that memory does not grow with the file.
+pub struct CsvStream {
+    path: String,
+    headers: Vec<String>,
+    records: csv::StringRecordsIntoIter<Capped<std::fs::File>>,
+    done: bool,
+}
+
+impl CsvStream {
+    /// Opens `path` and reads its header row.
+    pub fn open(path: &Path) -> Result<CsvStream, CliError> {
+        let name = path.display().to_string();
+        let file = std::fs::File::open(path).map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
+        let mut rdr = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(Capped {
+            inner: file,
+            line: 1,
+            run: 0,
+        });
+        let headers: Vec<String> =
+            rdr.headers().map_err(|e| CliError::input(csv_reason(&name, &e)))?.iter().map(str::to_owned).collect();
+        if headers.len() > MAX_FIELDS {
+            return Err(CliError::input(format!("{name}:1: {} columns; at most {MAX_FIELDS} are read", headers.len())));
+        }
+        Ok(CsvStream { path: name, headers, records: rdr.into_records(), done: false })
+    }
+
+    /// The next at most `max` rows (none at the end of the file).
+    pub fn next_table(&mut self, max: usize) -> Result<Table, CliError> {
+        let mut rows = Vec::new();
+        while !self.done && rows.len() < max {
+            match self.records.next() {
+                None => self.done = true,
+                Some(rec) => {
+                    let rec = rec.map_err(|e| CliError::input(csv_reason(&self.path, &e)))?;
+                    let line = rec.position().map_or(0, |p| p.line());
+                    rows.push((line, rec));
+                }
+            }
+        }
+        Ok(Table { path: self.path.clone(), headers: self.headers.clone(), rows })
+    }
+
+    /// An empty table with the header: to check the columns before any row is read.
+    pub fn header_table(&self) -> Table {
+        Table { path: self.path.clone(), headers: self.headers.clone(), rows: Vec::new() }
+    }
+}
+
+/// Rows of a CSV file (all of them, or one chunk of a [`CsvStream`]) with their line numbers.
 pub struct Table {
     path: String,
     headers: Vec<String>,
@@ -17,23 +138,21 @@ pub struct Table {
 }
 
 impl Table {
-    /// Reads `path` (header row required).
+    /// Reads the whole of `path` (header row required): for the small inputs (priors, one
+    /// initial guess).
     pub fn read(path: &Path) -> Result<Table, CliError> {
-        let name = path.display().to_string();
-        let mut rdr = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| CliError::input(format!("{name}: cannot read: {}", io_reason(&e))))?;
-        let headers: Vec<String> =
-            rdr.headers().map_err(|e| CliError::input(csv_reason(&name, &e)))?.iter().map(str::to_owned).collect();
-        let mut rows = Vec::new();
-        for rec in rdr.records() {
-            let rec = rec.map_err(|e| CliError::input(csv_reason(&name, &e)))?;
-            let line = rec.position().map_or(0, |p| p.line());
-            rows.push((line, rec));
-        }
-        Ok(Table { path: name, headers, rows })
+        let mut s = CsvStream::open(path)?;
+        s.next_table(usize::MAX)
+    }
+
+    /// The file name, for messages.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
+    /// The line number of data row `row`.
+    pub fn line(&self, row: usize) -> u64 {
+        self.rows[row].0
     }
 
     /// Number of data rows.
@@ -46,7 +165,11 @@ impl Table {
     pub fn column(&self, name: &str) -> Result<usize, CliError> {
         let mut found = self.headers.iter().enumerate().filter(|(_, h)| *h == name).map(|(i, _)| i);
         let first = found.next().ok_or_else(|| {
-            CliError::input(format!("{}:1: missing column `{name}` (header: {})", self.path, self.headers.join(",")))
+            CliError::input(format!(
+                "{}:1: missing column `{name}` (header: {})",
+                self.path,
+                excerpt(&self.headers.join(","))
+            ))
         })?;
         if found.next().is_some() {
             return Err(CliError::input(format!("{}:1: column `{name}` appears more than once", self.path)));
@@ -59,12 +182,19 @@ impl Table {
         let (line, rec) = &self.rows[row];
         let field = rec.get(col).unwrap_or("");
         let v: f64 = field.parse().map_err(|_| {
-            CliError::input(format!("{}:{line}: column `{}`: `{field}` is not a number", self.path, self.headers[col]))
+            CliError::input(format!(
+                "{}:{line}: column `{}`: `{}` is not a number",
+                self.path,
+                excerpt(&self.headers[col]),
+                excerpt(field)
+            ))
         })?;
         if !v.is_finite() {
             return Err(CliError::input(format!(
-                "{}:{line}: column `{}`: `{field}` is not a finite number",
-                self.path, self.headers[col]
+                "{}:{line}: column `{}`: `{}` is not a finite number",
+                self.path,
+                excerpt(&self.headers[col]),
+                excerpt(field)
             )));
         }
         Ok(v)
@@ -90,15 +220,30 @@ impl Table {
         self.numbers(&(0..n).map(|i| format!("q{i}")).collect::<Vec<_>>())
     }
 
-    /// Target frames: `x,y,z` and, when `with_rotation`, `qw,qx,qy,qz` (normalised; a zero
-    /// quaternion is an error), each column found by name with `prefix` (e.g. `"hand."`).
+    /// The number in row `row`, column `col`, as a length: finite and within ±`LENGTH_LIMIT`.
+    pub fn length(&self, row: usize, col: usize) -> Result<f64, CliError> {
+        let v = self.number(row, col)?;
+        if v.abs() > LENGTH_LIMIT {
+            return Err(CliError::input(format!(
+                "{}:{}: column `{}`: {v:e} is beyond ±{LENGTH_LIMIT:e}, the range kinetik represents",
+                self.path,
+                self.rows[row].0,
+                excerpt(&self.headers[col])
+            )));
+        }
+        Ok(v)
+    }
+
+    /// Target frames: `x,y,z` (lengths, see [`length`](Self::length)) and, when
+    /// `with_rotation`, `qw,qx,qy,qz` (normalised without overflow; a zero quaternion is an
+    /// error), each column found by name with `prefix` (e.g. `"hand."`).
     pub fn frames(&self, prefix: &str, with_rotation: bool) -> Result<Vec<Isometry3<f64>>, CliError> {
         let col = |c: &str| self.column(&format!("{prefix}{c}"));
         let (px, py, pz) = (col("x")?, col("y")?, col("z")?);
         let rot = if with_rotation { Some([col("qw")?, col("qx")?, col("qy")?, col("qz")?]) } else { None };
         (0..self.len())
             .map(|r| {
-                let t = Translation3::new(self.number(r, px)?, self.number(r, py)?, self.number(r, pz)?);
+                let t = Translation3::new(self.length(r, px)?, self.length(r, py)?, self.length(r, pz)?);
                 let q = match rot {
                     None => UnitQuaternion::identity(),
                     Some([w, x, y, z]) => {
@@ -108,25 +253,20 @@ impl Table {
                             self.number(r, y)?,
                             self.number(r, z)?,
                         );
-                        if q.norm() < 1e-12 {
-                            return Err(CliError::input(format!(
-                                "{}:{}: the quaternion (qw,qx,qy,qz) is zero",
-                                self.path, self.rows[r].0
-                            )));
+                        match numeric::normalize_quaternion(&q) {
+                            Some(u) if numeric::norm(q.coords.as_slice()) >= 1e-12 => u,
+                            _ => {
+                                return Err(CliError::input(format!(
+                                    "{}:{}: the quaternion ({prefix}qw,qx,qy,qz) is zero",
+                                    self.path, self.rows[r].0
+                                )));
+                            }
                         }
-                        UnitQuaternion::from_quaternion(q)
                     }
                 };
                 Ok(Isometry3::from_parts(t, q))
             })
             .collect()
-    }
-}
-
-fn io_reason(e: &csv::Error) -> String {
-    match e.kind() {
-        csv::ErrorKind::Io(io) => io.to_string(),
-        _ => e.to_string(),
     }
 }
 
@@ -136,58 +276,18 @@ fn csv_reason(name: &str, e: &csv::Error) -> String {
         csv::ErrorKind::UnequalLengths { expected_len, len, .. } => {
             format!("{len} fields, but the header has {expected_len}")
         }
-        csv::ErrorKind::Io(io) => io.to_string(),
+        csv::ErrorKind::Io(io) => {
+            if let Some(long) = io.get_ref().and_then(|r| r.downcast_ref::<LineTooLong>()) {
+                return format!("{name}:{long}");
+            }
+            io.to_string()
+        }
         _ => e.to_string(),
     };
     match e.position() {
         Some(p) => format!("{name}:{}: {what}", p.line()),
         None => format!("{name}: {what}"),
     }
-}
-
-/// Writes `header` and `rows` to `path` atomically: into a temporary file beside it, renamed over
-/// `path` only once everything is written and flushed.
-pub fn write_atomic(path: &Path, header: &[String], rows: &[Vec<String>]) -> Result<(), CliError> {
-    write_with(path, |file| {
-        let mut w = csv::Writer::from_writer(std::io::BufWriter::new(file));
-        w.write_record(header)?;
-        for r in rows {
-            w.write_record(r)?;
-        }
-        let mut inner = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
-        inner.flush()?;
-        Ok(())
-    })
-}
-
-/// Writes `text` to `path` atomically, like [`write_atomic`].
-pub fn write_text_atomic(path: &Path, text: &str) -> Result<(), CliError> {
-    write_with(path, |file| {
-        let mut w = std::io::BufWriter::new(file);
-        w.write_all(text.as_bytes())?;
-        w.flush()?;
-        Ok(())
-    })
-}
-
-/// Runs `fill` on a temporary file beside `path`, syncs it and renames it over `path`; on any
-/// failure the temporary is removed and `path` is untouched.
-fn write_with(
-    path: &Path,
-    fill: impl FnOnce(&std::fs::File) -> Result<(), Box<dyn std::error::Error>>,
-) -> Result<(), CliError> {
-    let name = path.display().to_string();
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let fail = |what: &str, e: &dyn std::fmt::Display| CliError::input(format!("{name}: cannot {what}: {e}"));
-    let tmp =
-        tempfile::Builder::new().prefix(".kinetik-").suffix(".tmp").tempfile_in(dir).map_err(|e| fail("write", &e))?;
-    fill(tmp.as_file()).map_err(|e| fail("write", &e))?;
-    tmp.as_file().sync_all().map_err(|e| fail("write", &e))?;
-    tmp.persist(path).map_err(|e| fail("rename into place", &e.error))?;
-    Ok(())
 }
 
 /// A number as the output files print it: shortest round-trip form.

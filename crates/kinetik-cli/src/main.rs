@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 mod compare;
 mod csvio;
+mod output;
 mod retarget;
 mod solve;
 mod source;
@@ -28,6 +29,11 @@ impl CliError {
     pub fn input(message: impl Into<String>) -> Self {
         CliError { message: message.into(), code: 2 }
     }
+
+    /// A broken invariant of kinetik itself (a bug, not the input): exit code 1.
+    pub fn internal(message: impl Into<String>) -> Self {
+        CliError { message: message.into(), code: 1 }
+    }
 }
 
 impl From<kinetik::Error> for CliError {
@@ -43,7 +49,13 @@ impl From<kinetik::kinetik_core::Error> for CliError {
 }
 
 #[derive(Parser)]
-#[command(name = "kinetik", version, about = "Inverse kinematics: solve, fk, joints, rigs, retarget, compare")]
+#[command(
+    name = "kinetik",
+    version,
+    about = "Inverse kinematics: solve, fk, joints, rigs, retarget, compare",
+    // `--scale -1` is a value, not a flag: a usage error then says what is wrong with it.
+    allow_negative_numbers = true
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -54,16 +66,21 @@ enum Cmd {
     /// List the built-in rigs (name, DOF, links).
     Rigs,
     /// Print the joints behind the columns q0..q{n-1}, in order, one a line.
+    #[command(allow_negative_numbers = true)]
     Joints(RigArgs),
     /// Forward kinematics: tip poses for the configurations in a CSV file.
+    #[command(allow_negative_numbers = true)]
     Fk(FkArgs),
     /// Solve IK for the targets in a CSV file (one goal per --tip).
+    #[command(allow_negative_numbers = true)]
     Solve(SolveArgs),
     /// Retarget a BVH clip: pin end-effectors where the clip puts them (or lock them while in
     /// contact with the floor), solve every frame warm-started, write a BVH.
+    #[command(allow_negative_numbers = true)]
     Retarget(retarget::RetargetArgs),
     /// Run every compiled-in solver on the same seeded reachable targets; print a table and
     /// write convergence plots.
+    #[command(allow_negative_numbers = true)]
     Compare(CompareArgs),
 }
 
@@ -143,7 +160,7 @@ pub(crate) struct SolveArgs {
     #[arg(long, value_enum, default_value = "nearest", requires = "prior")]
     pub(crate) prior_kind: PriorKind,
     /// The prior's weight (cost units).
-    #[arg(long, default_value_t = 1e-3, requires = "prior")]
+    #[arg(long, default_value_t = 1e-3, requires = "prior", allow_hyphen_values = true)]
     pub(crate) prior_weight: f64,
     /// Solver name (see `kinetik compare --help` for the list).
     #[arg(long, default_value = "lm")]
@@ -163,13 +180,13 @@ pub(crate) struct SolveArgs {
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
     /// Wall-time budget per target in milliseconds, over all its attempts (default: none).
-    #[arg(long, value_name = "MS")]
+    #[arg(long, value_name = "MS", allow_hyphen_values = true)]
     pub(crate) time_budget: Option<f64>,
     /// Position tolerance for success (m).
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
     pub(crate) pos_tol: f64,
     /// Rotation tolerance for success (rad).
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     pub(crate) rot_tol: f64,
     /// Iteration cap per solve attempt.
     #[arg(long, default_value_t = 100)]
@@ -233,19 +250,53 @@ fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
+/// One line for the user: control characters (a quoted line break in an echoed field) escaped.
+fn one_line(message: &str) -> String {
+    message.chars().map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() }).collect()
+}
+
+/// A usage error from clap as one line, exit 2: clap's first line (without its `error: `), and
+/// where to look for the rest. Help and version requests print as clap prints them.
+fn usage_error(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    // clap's message is its lines up to the usage and tips (a list of missing arguments spans
+    // several): joined into one.
+    let text = e.render().to_string();
+    let body: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("tip:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty())
+        .collect();
+    let joined = if body.is_empty() { "invalid usage".to_owned() } else { body.join(" ") };
+    let first = joined.strip_prefix("error: ").unwrap_or(&joined);
+    let first =
+        if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand { "a subcommand is needed" } else { first };
+    let sub = std::env::args().nth(1).filter(|a| !a.starts_with('-') && e.kind() != ErrorKind::InvalidSubcommand);
+    let help = match sub {
+        Some(sub) => format!("kinetik {sub} --help"),
+        None => "kinetik --help".to_owned(),
+    };
+    eprintln!("kinetik: error: {} (see `{}`)", one_line(&crate::csvio::excerpt_long(first)), one_line(&help));
+    ExitCode::from(2)
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
+    output::install_signal_cleanup();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             // One line, whatever the input echoed into the message (a quoted CSV field may hold
             // a line break): control characters are shown escaped.
-            let one_line: String = e
-                .message
-                .chars()
-                .map(|c| if c.is_control() { c.escape_default().to_string() } else { c.to_string() })
-                .collect();
-            eprintln!("kinetik: error: {one_line}");
+            eprintln!("kinetik: error: {}", one_line(&e.message));
             ExitCode::from(e.code)
         }
     }

@@ -24,7 +24,9 @@ use kinetik::{
 };
 
 use crate::CliError;
-use crate::csvio::write_text_atomic;
+use std::io::Write;
+
+use crate::output::{Input, Output};
 
 /// The Tracker's frame-to-frame smoothing ε (eq. 23).
 const SMOOTHING: f64 = 1e-6;
@@ -74,21 +76,21 @@ pub(crate) struct RetargetArgs {
     pub(crate) lock_contacts: bool,
     /// Contact height H in rig units along --up (default, per pin: its lowest height in the clip
     /// plus 5 % of the figure's height in the first frame).
-    #[arg(long, value_name = "H", requires = "lock_contacts")]
+    #[arg(long, value_name = "H", requires = "lock_contacts", allow_hyphen_values = true)]
     pub(crate) contact_height: Option<f64>,
     /// Largest speed of a pin in contact, rig units per second (default: half the figure's
     /// height per second). The speed of frame k is |p_k − p_{k−1}| / frame time.
-    #[arg(long, value_name = "V", requires = "lock_contacts")]
+    #[arg(long, value_name = "V", requires = "lock_contacts", allow_hyphen_values = true)]
     pub(crate) contact_speed: Option<f64>,
     /// The up axis of the rig's base frame (the BVH world frame), for contact heights.
     #[arg(long, value_enum, default_value = "y")]
     pub(crate) up: Up,
     /// File units to rig units (OFFSETs and position channels), e.g. 0.01 for centimetres to
     /// metres; the output is written back in file units.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub(crate) scale: f64,
     /// Weight of the pull towards the clip's pose on rotation channels (cost units per rad²).
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
     pub(crate) follow_weight: f64,
     /// Iteration cap per frame.
     #[arg(long, default_value_t = 100)]
@@ -124,6 +126,8 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
         return Err(CliError::input("--max-iters must be ≥ 1"));
     }
     let file = a.bvh.display().to_string();
+    // The output is checked and opened before the work (never the input, never a directory).
+    let mut output = Output::open("--out", &a.out, &[Input { flag: "--bvh", path: &a.bvh }])?;
     let mut bvh = kinetik_bvh::load_file(&a.bvh).map_err(bvh_error)?;
     bvh.set_scale(a.scale).map_err(bvh_error)?;
     let rig = bvh.rig().map_err(bvh_error)?;
@@ -233,11 +237,19 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
         let t0 = Instant::now();
         let report = tracker.step()?;
         total_ns += t0.elapsed().as_nanos();
-        max_err = report.goal_errors.iter().map(|e| e.position).fold(max_err, f64::max);
+        max_err =
+            kinetik::kinetik_core::numeric::max_or_nan(report.goal_errors.iter().map(|e| e.position).chain([max_err]));
         out.push(report.q.clone());
     }
     let result = bvh.with_frames(out).map_err(bvh_error)?;
-    write_text_atomic(&a.out, &kinetik_bvh::write(&result))?;
+    if !max_err.is_finite() {
+        return Err(CliError::internal(format!(
+            "a pin error is not finite ({max_err}); this is a bug, please report it"
+        )));
+    }
+    let text = kinetik_bvh::write(&result);
+    output.write_all(text.as_bytes()).map_err(|e| CliError::input(format!("{}: cannot write: {e}", output.name())))?;
+    output.finish()?;
     println!(
         "{} frames, {} pins ({locked_frames} pin-frames locked), solver {kind}: max pin error {max_err:.3e}, mean {:.1} µs per frame",
         clip.len(),

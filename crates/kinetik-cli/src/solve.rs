@@ -10,7 +10,10 @@ use kinetik::{
     SolverConfig, SolverKind, SolverOptions, TermId,
 };
 
-use crate::csvio::{Table, num, write_atomic};
+use kinetik::kinetik_core::numeric::max_or_nan;
+
+use crate::csvio::{CsvStream, Table, num};
+use crate::output::{self, CsvOut, Input};
 use crate::source::Loaded;
 use crate::{CliError, GoalArg, PriorKind, RigArgs, SolveArgs, source};
 
@@ -21,54 +24,136 @@ fn q_names(n: usize) -> Vec<String> {
     (0..n).map(|i| format!("q{i}")).collect()
 }
 
-/// `kinetik fk`.
+/// Rows per chunk of a streamed run: enough to keep both threads busy, few enough that memory
+/// stays a few megabytes whatever the file's length.
+pub const CHUNK_ROWS: usize = 4096;
+
+/// `kinetik fk`: streamed, a chunk of rows at a time.
 pub fn fk(args: &RigArgs, configs: &Path, out: &Path) -> Result<(), CliError> {
+    let mut inputs = vec![Input { flag: "--configs", path: configs }];
+    if let Some(u) = &args.urdf {
+        inputs.push(Input { flag: "--urdf", path: u });
+    }
+    output::check("--out", out, &inputs)?;
     let loaded = source::load(args, true)?;
     let rig = &loaded.rig;
-    let table = Table::read(configs)?;
-    let qs = table.joint_values(rig.dof())?;
-    let mut k = Kinematics::new(rig);
-    let mut rows = Vec::with_capacity(qs.len());
-    for q in &qs {
-        k.update(rig, q)?;
-        let mut row = Vec::with_capacity(7 * loaded.tips.len());
-        for (_, tip) in &loaded.tips {
-            let x = k.frame(*tip);
-            let (t, r) = (x.translation.vector, x.rotation.quaternion());
-            row.extend([t.x, t.y, t.z, r.w, r.i, r.j, r.k].map(num));
-        }
-        rows.push(row);
-    }
+    let mut stream = CsvStream::open(configs)?;
+    stream.header_table().joint_values(rig.dof())?; // the columns, before any work
     let header: Vec<String> = (0..loaded.tips.len())
         .flat_map(|i| {
             let p = loaded.prefix(i);
             POSE_COLUMNS.map(move |c| format!("{p}{c}"))
         })
         .collect();
-    write_atomic(out, &header, &rows)
+    let mut w = CsvOut::create("--out", out, &inputs, &header)?;
+    let mut k = Kinematics::new(rig);
+    let mut row = Vec::with_capacity(7 * loaded.tips.len());
+    loop {
+        let table = stream.next_table(CHUNK_ROWS)?;
+        if table.len() == 0 {
+            break;
+        }
+        for (r, q) in table.joint_values(rig.dof())?.iter().enumerate() {
+            let at = |e: &dyn std::fmt::Display| CliError::input(format!("{}:{}: {e}", table.path(), table.line(r)));
+            k.update(rig, q).map_err(|e| at(&e))?;
+            row.clear();
+            for (_, tip) in &loaded.tips {
+                let x = k.frame(*tip);
+                let (t, r) = (x.translation.vector, x.rotation.quaternion());
+                for v in [t.x, t.y, t.z, r.w, r.i, r.j, r.k] {
+                    row.push(finite(v)?);
+                }
+            }
+            w.row(&row)?;
+        }
+    }
+    w.finish()
 }
 
-/// The initial guesses for every target row.
+/// `v` as written, or an error if it is not finite: no NaN or inf reaches an output file (the
+/// input ranges make this unreachable; the check keeps it so).
+fn finite(v: f64) -> Result<String, CliError> {
+    if v.is_finite() {
+        Ok(num(v))
+    } else {
+        Err(CliError::internal(format!("a result is not finite ({v}); this is a bug, please report it")))
+    }
+}
+
+/// The initial guesses for the target rows.
 enum Init {
+    /// One guess for every row: zero, mid, or a file of one row.
     Fixed(Vec<f64>),
-    PerRow(Vec<Vec<f64>>),
+    /// A file of one row per target, read in step with the targets.
+    PerRow(Box<InitRows>),
+    /// The previous row's solution (the first row starts from the zero pose).
     Previous(Vec<f64>),
 }
 
-fn init(spec: &str, rig: &kinetik::Rig, rows: usize) -> Result<Init, CliError> {
+/// A `--init` file of one row per target, streamed in step with the targets.
+struct InitRows {
+    stream: CsvStream,
+    /// Rows read ahead: (line, θ).
+    ahead: std::collections::VecDeque<(u64, Vec<f64>)>,
+    dof: usize,
+    /// Rows handed out so far.
+    used: usize,
+}
+
+impl InitRows {
+    fn fill(&mut self, want: usize) -> Result<(), CliError> {
+        while self.ahead.len() < want {
+            let t = self.stream.next_table(CHUNK_ROWS)?;
+            if t.len() == 0 {
+                break;
+            }
+            let qs = t.joint_values(self.dof)?;
+            self.ahead.extend(qs.into_iter().enumerate().map(|(r, q)| (t.line(r), q)));
+        }
+        Ok(())
+    }
+
+    /// The guesses of the next `n` target rows (`targets` names the targets file).
+    fn take(&mut self, n: usize, targets: &str) -> Result<Vec<(u64, Vec<f64>)>, CliError> {
+        self.fill(n)?;
+        if self.ahead.len() < n {
+            return Err(CliError::input(format!(
+                "{}: has {} rows, fewer than {targets}; need 1 row, or one per target",
+                self.stream.header_table().path(),
+                self.used + self.ahead.len()
+            )));
+        }
+        self.used += n;
+        Ok(self.ahead.drain(..n).collect())
+    }
+
+    /// After the last target row: the file must have no more rows.
+    fn end(&mut self, targets: &str) -> Result<(), CliError> {
+        self.fill(1)?;
+        if self.ahead.is_empty() {
+            return Ok(());
+        }
+        Err(CliError::input(format!(
+            "{}: has more rows than the {} of {targets}; need 1 row, or one per target",
+            self.stream.header_table().path(),
+            self.used
+        )))
+    }
+}
+
+fn init(spec: &str, rig: &kinetik::Rig) -> Result<Init, CliError> {
     Ok(match spec {
         "zero" => Init::Fixed(rig.zero_pose()),
         "mid" => Init::Fixed(rig.mid_pose()),
         "previous" => Init::Previous(rig.zero_pose()),
         file => {
-            let t = Table::read(Path::new(file))?;
-            let qs = t.joint_values(rig.dof())?;
-            match qs.len() {
-                1 => Init::Fixed(qs.into_iter().next().expect("one row")),
-                n if n == rows => Init::PerRow(qs),
-                n => {
-                    return Err(CliError::input(format!("{file}: has {n} rows; need 1 or one per target ({rows})")));
-                }
+            let stream = CsvStream::open(Path::new(file))?;
+            let mut rows = InitRows { stream, ahead: Default::default(), dof: rig.dof(), used: 0 };
+            rows.fill(2)?;
+            match rows.ahead.len() {
+                0 => return Err(CliError::input(format!("{file}: has no rows; need 1, or one per target"))),
+                1 => Init::Fixed(rows.ahead.pop_front().expect("one row").1),
+                _ => Init::PerRow(Box::new(rows)),
             }
         }
     })
@@ -157,7 +242,9 @@ fn prior(a: &SolveArgs, dof: usize) -> Result<Option<Prior>, CliError> {
 /// the goal tolerance.
 const TRACKING_SMOOTHING: f64 = 1e-6;
 
-/// `kinetik solve`.
+/// `kinetik solve`: streamed, [`CHUNK_ROWS`] targets at a time (read, solved on the threads,
+/// written in order), so that memory does not grow with the number of rows; the output file
+/// appears only when every row is written.
 pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     let kind: SolverKind = a.solver.parse()?;
     for (name, v) in [("--pos-tol", a.pos_tol), ("--rot-tol", a.rot_tol)] {
@@ -171,21 +258,29 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     if a.threads == 0 {
         return Err(CliError::input("--threads must be ≥ 1"));
     }
+    let mut inputs = vec![Input { flag: "--targets", path: &a.targets }];
+    if let Some(u) = &a.rig.urdf {
+        inputs.push(Input { flag: "--urdf", path: u });
+    }
+    if let Some(p) = &a.prior {
+        inputs.push(Input { flag: "--prior", path: p });
+    }
+    if !matches!(a.init.as_str(), "zero" | "mid" | "previous") {
+        inputs.push(Input { flag: "--init", path: Path::new(&a.init) });
+    }
+    output::check("--out", &a.out, &inputs)?;
     let loaded = source::load(&a.rig, true)?;
     let goal_weights = weights(&a.weight, &loaded)?;
     let prior = prior(a, loaded.rig.dof())?;
-    let table = Table::read(&a.targets)?;
-    // Per tip, every row's frame; then per row, every tip's frame.
-    let per_tip: Vec<Vec<Isometry3<f64>>> = (0..loaded.tips.len())
-        .map(|i| table.frames(&loaded.prefix(i), a.goal == GoalArg::Pose))
-        .collect::<Result<_, _>>()?;
-    let targets: Vec<Vec<Isometry3<f64>>> = (0..table.len()).map(|r| per_tip.iter().map(|t| t[r]).collect()).collect();
+    let mut stream = CsvStream::open(&a.targets)?;
+    let targets_name = a.targets.display().to_string();
+    let with_rotation = a.goal == GoalArg::Pose;
+    for i in 0..loaded.tips.len() {
+        stream.header_table().frames(&loaded.prefix(i), with_rotation)?; // the columns, before any work
+    }
     let tips: Vec<kinetik::LinkId> = loaded.tips.iter().map(|(_, l)| *l).collect();
     let rig = loaded.rig.clone();
-    if targets.is_empty() {
-        return Err(CliError::input(format!("{}: no target rows", a.targets.display())));
-    }
-    let start = init(&a.init, &rig, targets.len())?;
+    let mut start = init(&a.init, &rig)?;
     if matches!(start, Init::Previous(_)) && a.threads > 1 {
         return Err(CliError::input("--init previous warm-starts each row from the one before: use --threads 1"));
     }
@@ -219,12 +314,12 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         GoalArg::Pose => Goal::pose(tip, *t),
         GoalArg::Position => Goal::position(tip, Point3::from(t.translation.vector)),
     };
-    // Each thread's own problem, solver and report (built once per thread).
+    // Each thread's own problem, solver and report (built once per thread and chunk).
     let make_state = || -> Result<State, CliError> {
         let mut p = Problem::new(rig.clone());
         let mut ids = Vec::with_capacity(tips.len());
-        for (g, (tip, w)) in tips.iter().zip(&goal_weights).enumerate() {
-            ids.push(p.add_goal(goal(*tip, &targets[0][g]).with_weight(*w))?);
+        for (tip, w) in tips.iter().zip(&goal_weights) {
+            ids.push(p.add_goal(goal(*tip, &Isometry3::identity()).with_weight(*w))?);
         }
         match &prior {
             Some(Prior::Nearest(pp)) => {
@@ -246,56 +341,9 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     };
     make_state()?; // configuration errors surface before any work
     let n = rig.dof();
-    let solve_row = |state: &mut Result<State, CliError>, i: usize, q0: &[f64]| -> Result<Row, CliError> {
-        let (p, ids, smooth, s, report) = state.as_mut().map_err(|e| e.clone())?;
-        for (g, id) in ids.iter().enumerate() {
-            p.set_goal_target(*id, targets[i][g])?;
-        }
-        check_q(p.rig(), q0)?;
-        if let Some(id) = smooth {
-            p.set_regularization_reference(*id, q0)?;
-        }
-        let t0 = Instant::now();
-        s.solve_into(p, q0, report)?;
-        let solve_ns = t0.elapsed().as_nanos();
-        let goal_errs: Vec<(f64, f64)> = report
-            .goal_errors
-            .iter()
-            .map(|e| (e.position, if a.goal == GoalArg::Pose { e.rotation } else { 0.0 }))
-            .collect();
-        let pos_err = goal_errs.iter().map(|e| e.0).fold(0.0, f64::max);
-        let rot_err = goal_errs.iter().map(|e| e.1).fold(0.0, f64::max);
-        let success =
-            goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol) && p.bounds().contains(&report.q, 0.0);
-        Ok(Row {
-            success,
-            pos_err,
-            rot_err,
-            goal_errs,
-            iterations: report.iterations,
-            solve_ns,
-            max_dq: None,
-            q: report.q.clone(),
-        })
-    };
-    let rows: Vec<Row> = match start {
-        Init::Previous(mut q) => {
-            let mut st = make_state();
-            let mut out = Vec::with_capacity(targets.len());
-            for i in 0..targets.len() {
-                let mut r = solve_row(&mut st, i, &q)?;
-                r.max_dq = Some(r.q.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max));
-                q.clone_from(&r.q);
-                out.push(r);
-            }
-            out
-        }
-        Init::Fixed(q0) => run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, i, &q0))?,
-        Init::PerRow(qs) => run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, i, &qs[i]))?,
-    };
+    let multi = loaded.tips.len() > 1;
     let mut header: Vec<String> =
         ["row", "success", "pos_err", "rot_err", "iterations", "solve_ns"].map(String::from).to_vec();
-    let multi = loaded.tips.len() > 1;
     if tracking {
         header.push("max_dq".into());
     }
@@ -305,37 +353,120 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         }
     }
     header.extend(q_names(n));
-    let out_rows: Vec<Vec<String>> = rows
-        .iter()
-        .enumerate()
-        .map(|(i, r)| {
+    let mut out = CsvOut::create("--out", &a.out, &inputs, &header)?;
+
+    // One row's solve. `q0` was checked against the rig by the caller, with its file and line.
+    let solve_row =
+        |state: &mut Result<State, CliError>, target: &[Isometry3<f64>], q0: &[f64]| -> Result<Row, CliError> {
+            let (p, ids, smooth, s, report) = state.as_mut().map_err(|e| e.clone())?;
+            for (id, t) in ids.iter().zip(target) {
+                p.set_goal_target(*id, *t)?;
+            }
+            if let Some(id) = smooth {
+                p.set_regularization_reference(*id, q0)?;
+            }
+            let t0 = Instant::now();
+            s.solve_into(p, q0, report)?;
+            let solve_ns = t0.elapsed().as_nanos();
+            let goal_errs: Vec<(f64, f64)> = report
+                .goal_errors
+                .iter()
+                .map(|e| (e.position, if a.goal == GoalArg::Pose { e.rotation } else { 0.0 }))
+                .collect();
+            // NaN-keeping maxima: a NaN must reach the finiteness check, not vanish in a fold.
+            let pos_err = max_or_nan(goal_errs.iter().map(|e| e.0));
+            let rot_err = max_or_nan(goal_errs.iter().map(|e| e.1));
+            let success =
+                goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol) && p.bounds().contains(&report.q, 0.0);
+            Ok(Row {
+                success,
+                pos_err,
+                rot_err,
+                goal_errs,
+                iterations: report.iterations,
+                solve_ns,
+                max_dq: None,
+                q: report.q.clone(),
+            })
+        };
+    // A start from a file, checked with its location.
+    let checked = |file: &str, line: u64, q: &[f64]| -> Result<(), CliError> {
+        check_q(&rig, q).map_err(|e| CliError::input(format!("{file}:{line}: {e}")))
+    };
+    let (mut times, mut solved, mut index) = (Vec::new(), 0usize, 0usize);
+    let mut st = make_state();
+    loop {
+        let table = stream.next_table(CHUNK_ROWS)?;
+        if table.len() == 0 {
+            break;
+        }
+        // Per tip, every row's frame; then per row, every tip's frame.
+        let per_tip: Vec<Vec<Isometry3<f64>>> =
+            (0..loaded.tips.len()).map(|i| table.frames(&loaded.prefix(i), with_rotation)).collect::<Result<_, _>>()?;
+        let targets: Vec<Vec<Isometry3<f64>>> =
+            (0..table.len()).map(|r| per_tip.iter().map(|t| t[r]).collect()).collect();
+        let rows: Vec<Row> = match &mut start {
+            Init::Previous(q) => {
+                let mut rows = Vec::with_capacity(targets.len());
+                for t in &targets {
+                    let mut r = solve_row(&mut st, t, q)?;
+                    r.max_dq = Some(max_or_nan(r.q.iter().zip(q.iter()).map(|(a, b)| (a - b).abs())));
+                    q.clone_from(&r.q);
+                    rows.push(r);
+                }
+                rows
+            }
+            Init::Fixed(q0) => {
+                checked(&a.init, 1, q0)?;
+                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], q0))?
+            }
+            Init::PerRow(file) => {
+                let qs = file.take(targets.len(), &targets_name)?;
+                for (line, q) in &qs {
+                    checked(&a.init, *line, q)?;
+                }
+                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], &qs[i].1))?
+            }
+        };
+        for r in &rows {
             let mut v = vec![
-                i.to_string(),
+                index.to_string(),
                 u8::from(r.success).to_string(),
-                num(r.pos_err),
-                num(r.rot_err),
+                finite(r.pos_err)?,
+                finite(r.rot_err)?,
                 r.iterations.to_string(),
                 r.solve_ns.to_string(),
             ];
             if let Some(d) = r.max_dq {
-                v.push(num(d));
+                v.push(finite(d)?);
             }
             if multi {
-                v.extend(r.goal_errs.iter().flat_map(|&(p, r)| [num(p), num(r)]));
+                for &(p, r) in &r.goal_errs {
+                    v.extend([finite(p)?, finite(r)?]);
+                }
             }
-            v.extend(r.q.iter().map(|x| num(*x)));
-            v
-        })
-        .collect();
-    write_atomic(&a.out, &header, &out_rows)?;
-    let times: Vec<f64> = rows.iter().map(|r| r.solve_ns as f64 / 1000.0).collect();
+            for x in &r.q {
+                v.push(finite(*x)?);
+            }
+            out.row(&v)?;
+            times.push(r.solve_ns as f64 / 1000.0);
+            solved += usize::from(r.success);
+            index += 1;
+        }
+    }
+    if index == 0 {
+        return Err(CliError::input(format!("{targets_name}: no target rows")));
+    }
+    if let Init::PerRow(file) = &mut start {
+        file.end(&targets_name)?;
+    }
+    out.finish()?;
     let s = crate::compare::Stats::of(&times);
-    let ok = rows.iter().filter(|r| r.success).count();
     println!(
         "{} targets, solver {}: success {:.2}%, median {:.1} µs, p95 {:.1} µs, mean {:.1} µs",
-        rows.len(),
+        index,
         kind,
-        100.0 * ok as f64 / rows.len() as f64,
+        100.0 * solved as f64 / index as f64,
         s.median,
         s.p95,
         s.mean

@@ -83,6 +83,13 @@ const WEIRD: &[&str] = &[
     "e5",
     "0.1.2",
     "999999999999999999999999",
+    // Finite but huge (issue 12): overflowing norms, quaternions, the ±1e100 length range.
+    "1.3e154",
+    "-1e308",
+    "1e160",
+    "1e100",
+    "-1e101",
+    "1e-320",
 ];
 
 /// Bytes spliced into files: separators, quotes, line ends, NUL.
@@ -183,6 +190,8 @@ fn check_run(ctx: &str, dir: &Path, args: &[String], out: &Path, existing: bool)
         let lines = stderr.trim_end().lines().count();
         assert!(lines == 1, "{ctx}: one line on stderr, got:\n{stderr}");
         assert!(stderr.starts_with("kinetik: error: "), "{ctx}: {stderr}");
+        // Quoted input is cut (a field at most 40 characters): no message near a line's length.
+        assert!(stderr.len() < 1000, "{ctx}: a {}-byte message", stderr.len());
         assert_eq!(listing(dir), before, "{ctx}: a file was created or removed");
         if existing {
             assert_eq!(std::fs::read(out).unwrap(), old, "{ctx}: the existing output was changed");
@@ -191,6 +200,13 @@ fn check_run(ctx: &str, dir: &Path, args: &[String], out: &Path, existing: bool)
         }
     } else {
         assert!(out.exists(), "{ctx}: success without an output file");
+        // No NaN or inf in any output field (issue 12: 1.3e154 gave pos_err = inf, exit 0).
+        let text = std::fs::read_to_string(out).unwrap();
+        for field in text.lines().skip(1).flat_map(|l| l.split(',')) {
+            if let Ok(v) = field.parse::<f64>() {
+                assert!(v.is_finite(), "{ctx}: `{field}` in the output");
+            }
+        }
         let mut after = listing(dir);
         after.retain(|f| !f.starts_with(".kinetik-"));
         assert_eq!(after.len(), listing(dir).len(), "{ctx}: a temporary file was left");
