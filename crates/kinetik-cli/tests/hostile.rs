@@ -402,3 +402,61 @@ fn streamed_rows_stay_in_step_with_their_initial_guesses() {
     );
     assert!(!out.exists());
 }
+
+/// Finite but huge revolute limits (±1e308: "unlimited" written as a number) made the restart
+/// sampler produce inf (hi − lo overflows) and the whole batch was lost. Every row must now be
+/// solved and written finite. Targets: FK of configurations within the real Panda limits, so
+/// each is reachable.
+#[test]
+fn huge_revolute_limits_keep_every_row() {
+    let d = dir();
+    let text = std::fs::read_to_string(urdf_data("panda.urdf")).unwrap();
+    let mut huge = String::new();
+    for line in text.lines() {
+        if line.contains("<limit") && line.contains("lower=") {
+            let mut l = line.to_owned();
+            for (key, v) in [("lower=\"", "-1e308"), ("upper=\"", "1e308")] {
+                let a = l.find(key).unwrap() + key.len();
+                let b = a + l[a..].find('"').unwrap();
+                l.replace_range(a..b, v);
+            }
+            huge.push_str(&l);
+        } else {
+            huge.push_str(line);
+        }
+        huge.push('\n');
+    }
+    assert!(huge.contains("1e308"));
+    let urdf = d.path().join("huge.urdf");
+    std::fs::write(&urdf, huge).unwrap();
+    let rig = kinetik::rigs::builtin("panda").unwrap();
+    let configs = d.path().join("q.csv");
+    common::write_configs(&configs, &common::random_configs(&rig, 40, 3, 1e-3));
+    let targets = d.path().join("t.csv");
+    let base = ["--urdf", &s(&urdf), "--tip", "panda_link8", "--base", "panda_link0"].map(String::from);
+    kinetik_ok(["fk"].iter().map(|a| a.to_string()).chain(base.clone()).chain([
+        "--configs".into(),
+        s(&configs),
+        "--out".into(),
+        s(&targets),
+    ]));
+    let out = d.path().join("o.csv");
+    for threads in ["1", "2"] {
+        kinetik_ok(
+            ["solve".to_owned()]
+                .into_iter()
+                .chain(base.clone())
+                .chain(["--targets", &s(&targets), "--out", &s(&out), "--threads", threads].map(String::from)),
+        );
+        let csv = common::Csv::read(&out);
+        assert_eq!(csv.rows.len(), 40);
+        for row in &csv.rows {
+            for f in row {
+                assert!(f.parse::<f64>().is_ok_and(f64::is_finite), "`{f}` in {row:?}");
+            }
+        }
+        let solved = csv.column("success").iter().filter(|v| **v == 1.0).count();
+        // As many as with the real limits (40/40 from these seeded starts, 2026-12-17).
+        assert_eq!(solved, 40, "{solved}/40 solved with ±1e308 limits");
+    }
+}

@@ -48,13 +48,21 @@ pub fn lerp(lo: f64, hi: f64, t: f64) -> f64 {
     if range.is_finite() { lo + range * t } else { (1.0 - t) * lo + t * hi }
 }
 
-/// The range a sample of parameter `i` is drawn from: the bounds, with an infinite end replaced
-/// by ±π (unbounded joints are taken to be angles; bound prismatic joints to sample them).
+/// Bound ends beyond this magnitude are sampled as if unbounded: a sample near 1e308 (a URDF's
+/// way of writing "no limit") would put θ where every solver step is lost to rounding (the ulp
+/// of 1e307 is 1e291), so no restart could move.
+pub const SAMPLING_LIMIT: f64 = 1e6;
+
+/// The range a sample of parameter `i` is drawn from: the bounds, with an infinite end, or one
+/// beyond ±[`SAMPLING_LIMIT`], replaced by ±π (unbounded joints are taken to be angles; bound
+/// prismatic joints to sample them).
 pub fn sampling_range(bounds: &Bounds, i: usize) -> (f64, f64) {
     let (l, u) = (bounds.lower()[i], bounds.upper()[i]);
-    let lo = if l.is_finite() { l } else { (-std::f64::consts::PI).min(u) };
-    let hi = if u.is_finite() { u } else { std::f64::consts::PI.max(lo) };
-    (lo, hi)
+    let lo = if l.abs() <= SAMPLING_LIMIT { l } else { (-std::f64::consts::PI).min(u) };
+    let hi = if u.abs() <= SAMPLING_LIMIT { u } else { std::f64::consts::PI.max(lo) };
+    // Still within the bounds (an interval wholly beyond the limit, e.g. [1e308, 2e308], is
+    // sampled at its near end).
+    (lo.clamp(l, u), hi.clamp(l, u))
 }
 
 /// Fills `q` with a configuration drawn uniformly within `bounds` (see [`sampling_range`]).
@@ -106,5 +114,28 @@ mod tests {
             hi = hi.max(x);
         }
         assert!(lo < -1.99 && hi > 2.99);
+    }
+
+    /// Ends beyond ±SAMPLING_LIMIT are sampled as unbounded (issue 12: ±1e308 limits put every
+    /// restart where no step could move θ); the range stays within the bounds.
+    #[test]
+    fn huge_bound_ends_are_sampled_as_unbounded() {
+        use crate::rig::{JointKind, JointSpec, Rig};
+        use std::f64::consts::PI;
+        let cases = [
+            ((-1e308, 1e308), (-PI, PI)),
+            ((0.0, 1e308), (0.0, PI)),
+            ((1e308, f64::MAX), (1e308, 1e308)),
+            ((f64::NEG_INFINITY, -5.0), (-5.0, -5.0)),
+            ((-2.0, 3.0), (-2.0, 3.0)),
+            ((-1e6, 1e6), (-1e6, 1e6)),
+        ];
+        for ((l, u), want) in cases {
+            let rig = Rig::builder("b")
+                .joint(JointSpec::new("j", "b", "l", JointKind::revolute(nalgebra::Vector3::z())).limits(l, u))
+                .build()
+                .unwrap();
+            assert_eq!(sampling_range(&Bounds::from_rig(&rig), 0), want, "[{l}, {u}]");
+        }
     }
 }
