@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 pub use kinetik_core::At;
 
+use crate::quote::clip;
+
 /// Everything that can go wrong reading a URDF file or extracting a rig from it.
 ///
 /// Every message names the file (when loading from one), the element and the joint or link
@@ -42,7 +44,7 @@ pub enum UrdfError {
         message: String,
     },
     /// Two `<link>`s or two `<joint>`s with the same name.
-    #[error("{what} `{name}`{at}: duplicate {what} name (first defined on line {first_line})")]
+    #[error("{what} `{n}`{at}: duplicate {what} name (first defined on line {first_line})", n = clip(.name))]
     DuplicateName {
         /// `"link"` or `"joint"`.
         what: &'static str,
@@ -54,7 +56,7 @@ pub enum UrdfError {
         first_line: usize,
     },
     /// A joint whose `<parent>` or `<child>` names a link that no `<link>` element defines.
-    #[error("joint `{joint}`{at}: {role} link `{link}` is not defined by any <link> element")]
+    #[error("joint `{j}`{at}: {role} link `{l}` is not defined by any <link> element", j = clip(.joint), l = clip(.link))]
     UndefinedLink {
         /// The joint.
         joint: String,
@@ -66,7 +68,10 @@ pub enum UrdfError {
         at: At,
     },
     /// A link that is the child of two joints.
-    #[error("joint `{second}`{at}: its child link `{link}` is already the child of joint `{first}`")]
+    #[error(
+        "joint `{s}`{at}: its child link `{l}` is already the child of joint `{f}`",
+        s = clip(.second), l = clip(.link), f = clip(.first)
+    )]
     TwoParents {
         /// The link.
         link: String,
@@ -78,7 +83,7 @@ pub enum UrdfError {
         at: At,
     },
     /// Joints whose parents loop back on themselves.
-    #[error("joint `{joint}`{at}: part of a cycle (its chain of parent links never reaches a root)")]
+    #[error("joint `{j}`{at}: part of a cycle (its chain of parent links never reaches a root)", j = clip(.joint))]
     Cycle {
         /// One joint on the cycle.
         joint: String,
@@ -96,7 +101,8 @@ pub enum UrdfError {
     /// A floating, planar or spherical joint in the requested rig (kinetik joints have one
     /// degree of freedom). [`LoadOptions::floating_as_fixed`](crate::LoadOptions) makes them fixed instead.
     #[error(
-        "joint `{joint}`{at}: type `{kind}` is not supported (kinetik joints have one degree of freedom); set LoadOptions::floating_as_fixed to treat it as fixed"
+        "joint `{j}`{at}: type `{kind}` is not supported (kinetik joints have one degree of freedom); set LoadOptions::floating_as_fixed to treat it as fixed",
+        j = clip(.joint)
     )]
     UnsupportedJoint {
         /// The joint.
@@ -107,7 +113,7 @@ pub enum UrdfError {
         at: At,
     },
     /// A revolute, continuous or prismatic joint with a zero `<axis xyz>`.
-    #[error("joint `{joint}`{at}: <axis xyz=\"{xyz}\"> has zero length")]
+    #[error("joint `{j}`{at}: <axis xyz=\"{x}\"> has zero length", j = clip(.joint), x = clip(.xyz))]
     ZeroAxis {
         /// The joint.
         joint: String,
@@ -117,7 +123,7 @@ pub enum UrdfError {
         at: At,
     },
     /// NaN or infinity where a finite number is needed (origin, axis, mimic), or NaN in a limit.
-    #[error("joint `{joint}`{at}: {field} is not finite ({value})")]
+    #[error("joint `{j}`{at}: {field} is not finite ({value})", j = clip(.joint))]
     NonFinite {
         /// The joint.
         joint: String,
@@ -129,7 +135,7 @@ pub enum UrdfError {
         at: At,
     },
     /// `<limit lower upper>` with lower > upper.
-    #[error("joint `{joint}`{at}: <limit> lower {lower} > upper {upper}")]
+    #[error("joint `{j}`{at}: <limit> lower {lower} > upper {upper}", j = clip(.joint))]
     InvalidLimits {
         /// The joint.
         joint: String,
@@ -142,7 +148,10 @@ pub enum UrdfError {
     },
     /// A revolute or prismatic joint without `<limit>` (URDF requires one; urdf-rs would read
     /// it as the range [0, 0]).
-    #[error("joint `{joint}`{at}: a {kind} joint needs a <limit lower=… upper=… effort=… velocity=…> element")]
+    #[error(
+        "joint `{j}`{at}: a {kind} joint needs a <limit lower=… upper=… effort=… velocity=…> element",
+        j = clip(.joint)
+    )]
     MissingLimit {
         /// The joint.
         joint: String,
@@ -153,7 +162,7 @@ pub enum UrdfError {
     },
     /// A `<mimic>` that cannot be honoured: unknown or unsuitable leader joint, a mimic cycle,
     /// or (with [`MimicPolicy::Error`](crate::MimicPolicy)) a leader outside the requested rig.
-    #[error("joint `{joint}`{at}: <mimic joint=\"{leader}\">: {message}")]
+    #[error("joint `{j}`{at}: <mimic joint=\"{l}\">: {message}", j = clip(.joint), l = clip(.leader))]
     Mimic {
         /// The mimicking joint.
         joint: String,
@@ -166,7 +175,7 @@ pub enum UrdfError {
     },
     /// A link name given to [`Urdf::chain`](crate::Urdf::chain) or
     /// [`Urdf::chains`](crate::Urdf::chains) that the file does not define.
-    #[error("no link `{link}`{at}")]
+    #[error("no link `{l}`{at}", l = clip(.link))]
     UnknownLink {
         /// The name asked for.
         link: String,
@@ -175,7 +184,8 @@ pub enum UrdfError {
     },
     /// A tip link that is not below the base link.
     #[error(
-        "link `{tip}`{at} is not below link `{base}`: the path from `{tip}` up to the root (`{root}`) does not pass through `{base}`"
+        "link `{t}`{at} is not below link `{b}`: the path from `{t}` up to the root (`{r}`) does not pass through `{b}`",
+        t = clip(.tip), b = clip(.base), r = clip(.root)
     )]
     NotBelow {
         /// The base asked for.
@@ -185,6 +195,45 @@ pub enum UrdfError {
         /// The tree's root.
         root: String,
         /// File and line of the tip's `<link>`.
+        at: At,
+    },
+    /// Elements nested deeper than [`MAX_DEPTH`](crate::MAX_DEPTH) (urdf-rs parses an element
+    /// recursively, and a hostile file nested 20 000 deep overflowed its stack).
+    #[error("<{e}>{at}: elements nested deeper than {max} (kinetik_urdf::MAX_DEPTH)", e = clip(.element))]
+    TooDeep {
+        /// The first element too deep, by tag name.
+        element: String,
+        /// The cap.
+        max: usize,
+        /// File and line of that element.
+        at: At,
+    },
+    /// A length beyond [`LENGTH_LIMIT`](kinetik_core::LENGTH_LIMIT) (±1e100): an `<origin xyz>`
+    /// component, a prismatic joint's `<limit lower/upper>` or `<mimic offset/multiplier>`, where
+    /// forward kinematics and costs would overflow to infinity or NaN.
+    #[error("joint `{j}`{at}: {field} is {value:e}, beyond ±{limit:e} (kinetik_core::LENGTH_LIMIT)", j = clip(.joint))]
+    OutOfRange {
+        /// The joint.
+        joint: String,
+        /// Which value, e.g. `<origin xyz> x`.
+        field: String,
+        /// The value as parsed.
+        value: f64,
+        /// The largest magnitude allowed.
+        limit: f64,
+        /// File and line of the element holding it.
+        at: At,
+    },
+    /// [`Urdf::chain`](crate::Urdf::chain) or [`Urdf::chains`](crate::Urdf::chains) between
+    /// links with no movable joint on the way (the base is the tip, or only fixed joints lie
+    /// between): a rig with nothing to solve for.
+    #[error("no movable joint between base `{b}` and {t}{at}", b = clip(.base), t = tip_list(.tips))]
+    NoMovableJoint {
+        /// The base asked for.
+        base: String,
+        /// The tips asked for.
+        tips: Vec<String>,
+        /// The file, and the line of the tip's `<link>` for one tip.
         at: At,
     },
     /// An error from kinetik-core while building the rig, with the URDF element it concerns.
@@ -203,4 +252,11 @@ impl From<kinetik_core::Error> for UrdfError {
     fn from(source: kinetik_core::Error) -> Self {
         UrdfError::Core { element: "robot".into(), at: At::default(), source: Box::new(source) }
     }
+}
+
+/// "tip `a`" or "tips `a`, `b`" (at most six, each clipped).
+fn tip_list(tips: &[String]) -> String {
+    let names: Vec<String> = tips.iter().take(6).map(|t| format!("`{}`", clip(t))).collect();
+    let more = if tips.len() > 6 { format!(", … ({} in all)", tips.len()) } else { String::new() };
+    format!("tip{} {}{more}", if tips.len() == 1 { "" } else { "s" }, names.join(", "))
 }

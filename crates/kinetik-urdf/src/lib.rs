@@ -61,17 +61,44 @@
 //! Malformed XML, missing attributes, undefined links, duplicate names, cycles, non-finite
 //! numbers and inverted limits are [`UrdfError`]s whose messages name the file, element, joint
 //! or link and line; nothing here panics on any input.
+//!
+//! # Limits on hostile input
+//!
+//! - Elements nested deeper than [`MAX_DEPTH`] (64) are [`UrdfError::TooDeep`], found by the
+//!   pre-scan before urdf-rs (which parses recursively) sees the text.
+//! - Lengths beyond [`kinetik_core::LENGTH_LIMIT`] (±1e100) are [`UrdfError::OutOfRange`]:
+//!   `<origin xyz>` components, and a prismatic joint's `<limit lower/upper>` and `<mimic
+//!   offset/multiplier>` (infinite prismatic limits still mean "unlimited"). Revolute limits,
+//!   `rpy` angles and revolute mimic values may be any finite number.
+//! - An axis is normalised without overflow (`0 1e200 1e200` is a fine direction); a zero axis
+//!   (norm below 1e-12) stays an error.
+//! - A rig with more than [`kinetik_core::MAX_DOF`] (2000) parameters is a [`UrdfError::Core`]
+//!   naming the first joint over the cap and its line; a chain with no parameter at all is
+//!   [`UrdfError::NoMovableJoint`].
+//! - Error messages quote at most 48 characters of a name or value; longer input is cut to
+//!   its first 40 characters and `… (N bytes)`.
+//! - Loading is linear in the file size (a 10 000-joint chain loads in well under a second).
 
 mod error;
+mod quote;
 mod xml;
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use kinetik_core::nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use kinetik_core::{JointKind, JointSpec, Limits, Rig, RigBuilder};
+use kinetik_core::numeric::{norm3, normalize3};
+use kinetik_core::{JointKind, JointSpec, LENGTH_LIMIT, Limits, MAX_DOF, Rig, RigBuilder};
 
 pub use error::{At, UrdfError};
+use quote::clip;
+
+/// The deepest element nesting a document may have, the `<robot>` element counting as depth 1:
+/// 64. Real URDFs stay below 10 (`<robot><link><visual><geometry><mesh>` is 5; `<gazebo>`
+/// plugin blocks add a few). The pre-scan refuses deeper documents with
+/// [`UrdfError::TooDeep`] before urdf-rs, which parses recursively, sees the text (20 000
+/// nested elements inside a `<joint>` overflowed its stack and aborted the process).
+pub const MAX_DEPTH: usize = 64;
 
 /// What to do with a `<mimic>` whose leader joint is not part of the extracted rig.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -183,16 +210,24 @@ struct RawJoint {
 }
 
 fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf, UrdfError> {
-    let at = |offset: usize| At { file: file.clone(), line: Some(xml::line_col(src, offset).0) };
-    let root = xml::parse(src).map_err(|e| {
-        let (line, column) = xml::line_col(src, e.offset);
-        UrdfError::Xml { at: At { file: file.clone(), line: Some(line) }, column, message: e.message }
+    let lines = xml::LineIndex::new(src);
+    let at = |offset: usize| At { file: file.clone(), line: Some(lines.line(offset)) };
+    let root = xml::parse(src, MAX_DEPTH).map_err(|e| {
+        let (line, column) = lines.line_col(src, e.offset);
+        let at = At { file: file.clone(), line: Some(line) };
+        if e.too_deep {
+            // The element's name: the text after `<` up to a space, `/` or `>`.
+            let tag = src[e.offset + 1..].split(|c: char| c.is_whitespace() || c == '/' || c == '>').next();
+            UrdfError::TooDeep { element: tag.unwrap_or_default().to_owned(), max: MAX_DEPTH, at }
+        } else {
+            UrdfError::Xml { at, column, message: e.message }
+        }
     })?;
     if root.name != "robot" {
         return Err(UrdfError::Xml {
             at: at(root.start),
-            column: xml::line_col(src, root.start).1,
-            message: format!("the root element is <{}>; a URDF document's root is <robot>", root.name),
+            column: lines.line_col(src, root.start).1,
+            message: format!("the root element is <{}>; a URDF document's root is <robot>", clip(root.name)),
         });
     }
     // The <robot> start tag, re-emitted (never self-closing), so that urdf-rs sees the version
@@ -281,21 +316,18 @@ fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf
         joints.push(info);
         mimics.push(r.mimic);
     }
-    // Cycles: from every link, the chain of parents must end within `joints.len()` steps.
-    for start in 0..links.len() {
-        let mut cur = start;
-        let mut steps = 0;
-        while let Some(j) = parent_joint[cur] {
-            steps += 1;
-            if steps > joints.len() {
-                return Err(UrdfError::Cycle { joint: joints[j].name.clone(), at: line_at(joints[j].line) });
-            }
-            cur = joints[j].parent;
+    // Cycles: from every link, the chain of parents must reach a root. Each link is walked
+    // once (a walk stops at a link already known to reach a root), so this is linear.
+    {
+        let parent_link = |l: usize| parent_joint[l].map(|j| joints[j].parent);
+        if let Some(j) = find_cycle(links.len(), parent_link) {
+            let j = parent_joint[j].expect("a link on a cycle has a parent joint");
+            return Err(UrdfError::Cycle { joint: joints[j].name.clone(), at: line_at(joints[j].line) });
         }
     }
     let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_joint[l].is_none()).collect();
     if roots.len() != 1 {
-        let names: Vec<String> = roots.iter().take(6).map(|&l| format!("`{}`", links[l].name)).collect();
+        let names: Vec<String> = roots.iter().take(6).map(|&l| format!("`{}`", clip(&links[l].name))).collect();
         return Err(UrdfError::Root {
             at: file_at,
             message: format!(
@@ -333,22 +365,14 @@ fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf
         }
         joints[j].mimic = Some((m, leader));
     }
-    for j in 0..joints.len() {
-        let mut cur = j;
-        let mut steps = 0;
-        while let Some((_, leader)) = &joints[cur].mimic {
-            steps += 1;
-            if steps > joints.len() {
-                let (m, _) = joints[j].mimic.as_ref().expect("the loop started on a mimic");
-                return Err(UrdfError::Mimic {
-                    joint: joints[j].name.clone(),
-                    leader: m.leader.clone(),
-                    message: "the mimic leaders form a cycle".into(),
-                    at: line_at(m.line),
-                });
-            }
-            cur = *leader;
-        }
+    if let Some(j) = find_cycle_start(joints.len(), |j| joints[j].mimic.as_ref().map(|(_, leader)| *leader)) {
+        let (m, _) = joints[j].mimic.as_ref().expect("a joint whose leaders cycle is a mimic");
+        return Err(UrdfError::Mimic {
+            joint: joints[j].name.clone(),
+            leader: m.leader.clone(),
+            message: "the mimic leaders form a cycle".into(),
+            at: line_at(m.line),
+        });
     }
 
     Ok(Urdf {
@@ -361,6 +385,43 @@ fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf
         parent_joint,
         root: roots[0],
     })
+}
+
+/// In the graph of `n` nodes where each has at most one successor `next`, the first node (by
+/// index) whose walk of successors never ends, and the node of a cycle where that walk first
+/// comes back to itself: `(start, on_cycle)`. Linear: a walk stops at a node already known to
+/// end.
+fn walk_cycles(n: usize, next: impl Fn(usize) -> Option<usize>) -> Option<(usize, usize)> {
+    // 0: not yet seen; 1: on the current walk; 2: its walk ends.
+    let mut state = vec![0u8; n];
+    let mut walk = Vec::new();
+    for start in 0..n {
+        let mut cur = Some(start);
+        while let Some(c) = cur {
+            match state[c] {
+                2 => break,
+                1 => return Some((start, c)),
+                _ => {}
+            }
+            state[c] = 1;
+            walk.push(c);
+            cur = next(c);
+        }
+        for c in walk.drain(..) {
+            state[c] = 2;
+        }
+    }
+    None
+}
+
+/// A node on a cycle of the successor graph, if there is one (see [`walk_cycles`]).
+fn find_cycle(n: usize, next: impl Fn(usize) -> Option<usize>) -> Option<usize> {
+    walk_cycles(n, next).map(|(_, on_cycle)| on_cycle)
+}
+
+/// The first node whose walk never ends (see [`walk_cycles`]).
+fn find_cycle_start(n: usize, next: impl Fn(usize) -> Option<usize>) -> Option<usize> {
+    walk_cycles(n, next).map(|(start, _)| start)
 }
 
 impl JointInfo {
@@ -382,9 +443,9 @@ fn check_triple(joint: &str, el: &xml::Element<'_>, attr: &str, at: &At) -> Resu
     let tokens: Vec<&str> = v.split_whitespace().collect();
     if tokens.len() != 3 || tokens.iter().any(|t| t.parse::<f64>().is_err()) {
         return Err(UrdfError::Invalid {
-            element: format!("joint `{joint}`"),
+            element: format!("joint `{}`", clip(joint)),
             at: at.clone(),
-            message: format!("<{} {attr}=\"{v}\">: expected three numbers separated by spaces", el.name),
+            message: format!("<{} {attr}=\"{}\">: expected three numbers separated by spaces", el.name, clip(v)),
         });
     }
     Ok(())
@@ -394,7 +455,7 @@ fn check_triple(joint: &str, el: &xml::Element<'_>, attr: &str, at: &At) -> Resu
 fn read_joint(src: &str, header: &str, el: &xml::Element<'_>, at: &dyn Fn(usize) -> At) -> Result<RawJoint, UrdfError> {
     let joint_at = at(el.start);
     let element = match el.attr("name") {
-        Some(n) => format!("joint `{n}`"),
+        Some(n) => format!("joint `{}`", clip(n)),
         None => "<joint>".to_owned(),
     };
     let doc = format!("{header}{}</robot>", &src[el.start..el.end]);
@@ -403,7 +464,8 @@ fn read_joint(src: &str, header: &str, el: &xml::Element<'_>, at: &dyn Fn(usize)
         UrdfError::Invalid {
             element: element.clone(),
             at: joint_at.clone(),
-            message: msg.strip_prefix("custom: ").unwrap_or(&msg).to_owned(),
+            // urdf-rs quotes the input it rejects (a joint type, a number): keep it short.
+            message: quote::clip_to(msg.strip_prefix("custom: ").unwrap_or(&msg), 200, 160).into_owned(),
         }
     })?;
     let Some(j) = robot.joints.into_iter().next() else {
@@ -432,6 +494,18 @@ fn read_joint(src: &str, header: &str, el: &xml::Element<'_>, at: &dyn Fn(usize)
     if let Some(&x) = j.axis.xyz.iter().find(|x| !x.is_finite()) {
         return Err(non_finite("<axis xyz>", x, child_at("axis")));
     }
+    let out_of_range = |field: String, value: f64, at: At| UrdfError::OutOfRange {
+        joint: name.clone(),
+        field,
+        value,
+        limit: LENGTH_LIMIT,
+        at,
+    };
+    for (c, &x) in ["x", "y", "z"].iter().zip(j.origin.xyz.iter()) {
+        if x.abs() > LENGTH_LIMIT {
+            return Err(out_of_range(format!("<origin xyz> {c}"), x, child_at("origin")));
+        }
+    }
     let kind = match j.joint_type {
         urdf_rs::JointType::Revolute => Kind::Revolute,
         urdf_rs::JointType::Continuous => Kind::Continuous,
@@ -441,11 +515,17 @@ fn read_joint(src: &str, header: &str, el: &xml::Element<'_>, at: &dyn Fn(usize)
         urdf_rs::JointType::Planar => Kind::Unsupported("planar"),
         urdf_rs::JointType::Spherical => Kind::Unsupported("spherical"),
     };
-    let axis = Vector3::from(*j.axis.xyz);
-    if kind.is_one_dof() && axis.norm() < 1e-12 {
-        let xyz = el.child("axis").and_then(|a| a.attr("xyz")).unwrap_or_default().to_owned();
-        return Err(UrdfError::ZeroAxis { joint: name, xyz, at: child_at("axis") });
-    }
+    // Normalised here, without overflow: `0 1e200 1e200` is a fine direction, though its norm
+    // computed plainly is infinite.
+    let raw_axis = Vector3::from(*j.axis.xyz);
+    let axis = match normalize3(&raw_axis) {
+        Some(u) if norm3(&raw_axis) >= 1e-12 => u.into_inner(),
+        _ if kind.is_one_dof() => {
+            let xyz = el.child("axis").and_then(|a| a.attr("xyz")).unwrap_or_default().to_owned();
+            return Err(UrdfError::ZeroAxis { joint: name, xyz, at: child_at("axis") });
+        }
+        _ => Vector3::x(), // a fixed (or floating) joint's axis is not used
+    };
     let limits = match kind {
         Kind::Revolute | Kind::Prismatic => {
             if el.child("limit").is_none() {
@@ -461,6 +541,15 @@ fn read_joint(src: &str, header: &str, el: &xml::Element<'_>, at: &dyn Fn(usize)
             if lower > upper {
                 return Err(UrdfError::InvalidLimits { joint: name, lower, upper, at: child_at("limit") });
             }
+            // A prismatic joint's limits are lengths (infinite ones mean "unlimited"); a revolute
+            // joint's may be anything, ±1e308 being a common way to write "unlimited".
+            if kind == Kind::Prismatic {
+                for (field, v) in [("<limit lower>", lower), ("<limit upper>", upper)] {
+                    if v.is_finite() && v.abs() > LENGTH_LIMIT {
+                        return Err(out_of_range(field.into(), v, child_at("limit")));
+                    }
+                }
+            }
             Limits::new(lower, upper)
         }
         _ => Limits::UNLIMITED,
@@ -471,6 +560,10 @@ fn read_joint(src: &str, header: &str, el: &xml::Element<'_>, at: &dyn Fn(usize)
             for (field, v) in [("<mimic multiplier>", multiplier), ("<mimic offset>", offset)] {
                 if !v.is_finite() {
                     return Err(non_finite(field, v, child_at("mimic")));
+                }
+                // kinetik-core keeps a prismatic mimic's multiplier and offset within the length range.
+                if kind == Kind::Prismatic && v.abs() > LENGTH_LIMIT {
+                    return Err(out_of_range(field.into(), v, child_at("mimic")));
                 }
             }
             let line = child_at("mimic").line.unwrap_or(0);
@@ -541,15 +634,28 @@ impl Urdf {
 
     /// The serial chain from `base_link` to `tip_link`: the joints on the path between them,
     /// θ in order from base to tip. `base_link` must be `tip_link` or one of its ancestors.
+    ///
+    /// A chain without a movable joint (`base_link == tip_link`, or only fixed joints between
+    /// them) is [`UrdfError::NoMovableJoint`]: there would be nothing to solve for.
     pub fn chain(&self, base_link: &str, tip_link: &str) -> Result<Rig, UrdfError> {
         let base = self.link(base_link)?;
-        let mut path = self.path(base, self.link(tip_link)?)?;
+        let tip = self.link(tip_link)?;
+        let mut path = self.path(base, tip)?;
         path.reverse();
-        self.build(base, path)
+        let rig = self.build(base, path)?;
+        if rig.dof() == 0 {
+            return Err(UrdfError::NoMovableJoint {
+                base: base_link.to_owned(),
+                tips: vec![tip_link.to_owned()],
+                at: self.at(Some(self.links[tip].line)),
+            });
+        }
+        Ok(rig)
     }
 
     /// The union of the chains from `base_link` to each of `tip_links` (a sub-tree with several
-    /// end effectors), joints in file order.
+    /// end effectors), joints in file order. As for [`chain`](Urdf::chain), a union without a
+    /// movable joint is [`UrdfError::NoMovableJoint`].
     pub fn chains(&self, base_link: &str, tip_links: &[&str]) -> Result<Rig, UrdfError> {
         let base = self.link(base_link)?;
         let mut set = HashSet::new();
@@ -558,7 +664,19 @@ impl Urdf {
         }
         let mut joints: Vec<usize> = set.into_iter().collect();
         joints.sort_unstable();
-        self.build(base, joints)
+        let rig = self.build(base, joints)?;
+        if rig.dof() == 0 {
+            let line = match tip_links {
+                [tip] => self.link_index.get(*tip).map(|&l| self.links[l].line),
+                _ => None,
+            };
+            return Err(UrdfError::NoMovableJoint {
+                base: base_link.to_owned(),
+                tips: tip_links.iter().map(|t| (*t).to_owned()).collect(),
+                at: self.at(line),
+            });
+        }
+        Ok(rig)
     }
 
     fn at(&self, line: Option<usize>) -> At {
@@ -618,11 +736,15 @@ impl Urdf {
     fn build(&self, base: usize, joints: Vec<usize>) -> Result<Rig, UrdfError> {
         let set: HashSet<usize> = joints.iter().copied().collect();
         let mut b = RigBuilder::new(self.links[base].name.clone());
+        // Parameters so far, and the first joint beyond kinetik-core's cap.
+        let mut dof = 0usize;
+        let mut over_cap = None;
         for &j in &joints {
             let info = &self.joints[j];
+            // `info.axis` is a unit vector (normalised without overflow when read).
             let kind = match info.kind {
-                Kind::Revolute | Kind::Continuous => JointKind::revolute(info.axis.normalize()),
-                Kind::Prismatic => JointKind::prismatic(info.axis.normalize()),
+                Kind::Revolute | Kind::Continuous => JointKind::revolute(info.axis),
+                Kind::Prismatic => JointKind::prismatic(info.axis),
                 Kind::Fixed => JointKind::Fixed,
                 Kind::Unsupported(_) if self.options.floating_as_fixed => JointKind::Fixed,
                 Kind::Unsupported(kind) => {
@@ -660,7 +782,21 @@ impl Urdf {
                     }
                 }
             }
+            if kind.is_movable() && spec.mimic.is_none() {
+                dof += 1;
+                if dof == MAX_DOF + 1 {
+                    over_cap = Some(j);
+                }
+            }
             b.push(spec);
+        }
+        // Refused here, so the message names the file and the first joint over the cap.
+        if let Some(j) = over_cap {
+            return Err(UrdfError::Core {
+                element: format!("joint `{}`", clip(&self.joints[j].name)),
+                at: self.at(Some(self.joints[j].line)),
+                source: Box::new(kinetik_core::Error::TooManyDofs { dof, max: MAX_DOF }),
+            });
         }
         b.build().map_err(|e| self.core_error(e))
     }
@@ -673,13 +809,17 @@ impl Urdf {
             E::UnknownParent { joint, .. } => Some(joint.as_str()),
             E::TwoParents { second, .. } => Some(second.as_str()),
             E::DuplicateName { what: "joint", name } => Some(name.as_str()),
+            // "origin x of joint `elbow`": the name between the backticks.
+            E::NonFinite { what, .. } | E::OutOfRange { what, .. } => what.split('`').nth(1),
             _ => None,
         };
         let found = joint.and_then(|n| self.joints.iter().find(|j| j.name == n));
         let source = Box::new(source);
         match found {
-            Some(j) => UrdfError::Core { element: format!("joint `{}`", j.name), at: self.at(Some(j.line)), source },
-            None => UrdfError::Core { element: format!("robot `{}`", self.name), at: self.at(None), source },
+            Some(j) => {
+                UrdfError::Core { element: format!("joint `{}`", clip(&j.name)), at: self.at(Some(j.line)), source }
+            }
+            None => UrdfError::Core { element: format!("robot `{}`", clip(&self.name)), at: self.at(None), source },
         }
     }
 }

@@ -8,6 +8,8 @@
 //! iterative (no recursion), so hostile nesting depth cannot overflow the stack, and it never
 //! panics: every index is taken at an ASCII delimiter, which is always a char boundary.
 
+use crate::quote::clip;
+
 /// One element: its name, attributes, children and where it is in the source.
 #[derive(Debug, Clone)]
 pub(crate) struct Element<'a> {
@@ -43,22 +45,50 @@ pub(crate) struct XmlError {
     pub offset: usize,
     /// What is wrong.
     pub message: String,
+    /// The error is the nesting cap, not malformed XML.
+    pub too_deep: bool,
 }
 
 fn err<T>(offset: usize, message: impl Into<String>) -> Result<T, XmlError> {
-    Err(XmlError { offset, message: message.into() })
+    Err(XmlError { offset, message: message.into(), too_deep: false })
 }
 
-/// Line (1-based) and column (1-based, in characters) of byte `offset` in `src`.
+/// Line (1-based) and column (1-based, in characters) of byte `offset` in `src`, counted from
+/// the start (for a single error message; [`LineIndex`] answers many questions).
 pub(crate) fn line_col(src: &str, offset: usize) -> (usize, usize) {
-    let mut offset = offset.min(src.len());
-    while !src.is_char_boundary(offset) {
-        offset -= 1;
+    LineIndex::new(src).line_col(src, offset)
+}
+
+/// The byte offsets where lines start, built once per document, so that the line of any offset
+/// is a binary search instead of a count from the start (which made loading quadratic: 10 000
+/// joints took 19 s).
+#[derive(Debug, Clone)]
+pub(crate) struct LineIndex {
+    /// Offsets just after each `\n`; line `k + 2` starts at `starts[k]`.
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    pub(crate) fn new(src: &str) -> LineIndex {
+        LineIndex { starts: src.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(i, _)| i + 1).collect() }
     }
-    let before = &src[..offset];
-    let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    (line, before[line_start..].chars().count() + 1)
+
+    /// 1-based line of byte `offset`.
+    pub(crate) fn line(&self, offset: usize) -> usize {
+        // The number of line starts at or before `offset`, plus the first line.
+        self.starts.partition_point(|&s| s <= offset) + 1
+    }
+
+    /// 1-based line and column (in characters) of byte `offset` of `src` (the indexed text).
+    pub(crate) fn line_col(&self, src: &str, offset: usize) -> (usize, usize) {
+        let mut offset = offset.min(src.len());
+        while !src.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.line(offset);
+        let line_start = if line == 1 { 0 } else { self.starts[line - 2] };
+        (line, src[line_start..offset].chars().count() + 1)
+    }
 }
 
 fn is_space(b: u8) -> bool {
@@ -84,6 +114,7 @@ fn decode(raw: &str, offset: usize) -> Result<String, XmlError> {
             return err(pos + i, "`&` without a closing `;` in an attribute value");
         };
         let entity = &after[..semi];
+        let qentity = clip(entity);
         let c = match entity {
             "lt" => '<',
             "gt" => '>',
@@ -100,7 +131,7 @@ fn decode(raw: &str, offset: usize) -> Result<String, XmlError> {
                 };
                 match code.and_then(char::from_u32) {
                     Some(c) => c,
-                    None => return err(pos + i, format!("unknown entity `&{entity};`")),
+                    None => return err(pos + i, format!("unknown entity `&{qentity};`")),
                 }
             }
         };
@@ -112,8 +143,9 @@ fn decode(raw: &str, offset: usize) -> Result<String, XmlError> {
     Ok(out)
 }
 
-/// Parses `src` and returns its root element.
-pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
+/// Parses `src` and returns its root element. Elements nested deeper than `max_depth` (the root
+/// is at depth 1) are an error at the first one too deep, before anything else sees the text.
+pub(crate) fn parse(src: &str, max_depth: usize) -> Result<Element<'_>, XmlError> {
     let bytes = src.as_bytes();
     let mut i = if src.starts_with('\u{feff}') { 3 } else { 0 };
     // Open elements; the last is the innermost.
@@ -171,20 +203,21 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
                 j += 1;
             }
             let name = &src[name_start..j];
+            let qname = clip(name);
             while j < bytes.len() && is_space(bytes[j]) {
                 j += 1;
             }
             if bytes.get(j) != Some(&b'>') {
-                return err(j, format!("expected `>` to end `</{name}`"));
+                return err(j, format!("expected `>` to end `</{qname}`"));
             }
             let Some(mut open) = stack.pop() else {
-                return err(i, format!("closing tag `</{name}>` with no open element"));
+                return err(i, format!("closing tag `</{qname}>` with no open element"));
             };
             if open.name != name {
                 let (line, _) = line_col(src, open.start);
                 return err(
                     i,
-                    format!("closing tag `</{name}>` does not match `<{}>` opened on line {line}", open.name),
+                    format!("closing tag `</{qname}>` does not match `<{}>` opened on line {line}", clip(open.name)),
                 );
             }
             open.end = j + 1;
@@ -204,6 +237,7 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
                 return err(i, "`<` not followed by a tag name");
             }
             let name = &src[i + 1..j];
+            let qname = clip(name);
             let mut attrs: Vec<(&str, String)> = Vec::new();
             let self_closing;
             loop {
@@ -211,7 +245,7 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
                     j += 1;
                 }
                 match bytes.get(j) {
-                    None => return err(start, format!("unclosed start tag `<{name}`")),
+                    None => return err(start, format!("unclosed start tag `<{qname}`")),
                     Some(b'>') => {
                         self_closing = false;
                         j += 1;
@@ -219,7 +253,7 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
                     }
                     Some(b'/') => {
                         if bytes.get(j + 1) != Some(&b'>') {
-                            return err(j, format!("expected `/>` in `<{name}`"));
+                            return err(j, format!("expected `/>` in `<{qname}`"));
                         }
                         self_closing = true;
                         j += 2;
@@ -232,14 +266,15 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
                     j += 1;
                 }
                 if j == a {
-                    return err(j, format!("malformed attribute in `<{name}`"));
+                    return err(j, format!("malformed attribute in `<{qname}`"));
                 }
                 let key = &src[a..j];
+                let qkey = clip(key);
                 while j < bytes.len() && is_space(bytes[j]) {
                     j += 1;
                 }
                 if bytes.get(j) != Some(&b'=') {
-                    return err(j, format!("attribute `{key}` of `<{name}>` has no `=\"value\"`"));
+                    return err(j, format!("attribute `{qkey}` of `<{qname}>` has no `=\"value\"`"));
                 }
                 j += 1;
                 while j < bytes.len() && is_space(bytes[j]) {
@@ -247,21 +282,28 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
                 }
                 let quote = match bytes.get(j) {
                     Some(&q @ (b'"' | b'\'')) => q,
-                    _ => return err(j, format!("value of attribute `{key}` of `<{name}>` is not quoted")),
+                    _ => return err(j, format!("value of attribute `{qkey}` of `<{qname}>` is not quoted")),
                 };
                 let v = j + 1;
                 let Some(len) = src[v..].find(quote as char) else {
-                    return err(j, format!("unterminated value of attribute `{key}` of `<{name}>`"));
+                    return err(j, format!("unterminated value of attribute `{qkey}` of `<{qname}>`"));
                 };
                 let raw = &src[v..v + len];
                 if let Some(k) = raw.find('<') {
-                    return err(v + k, format!("`<` in the value of attribute `{key}` of `<{name}>`"));
+                    return err(v + k, format!("`<` in the value of attribute `{qkey}` of `<{qname}>`"));
                 }
                 if attrs.iter().any(|(k, _)| *k == key) {
-                    return err(a, format!("attribute `{key}` given twice in `<{name}>`"));
+                    return err(a, format!("attribute `{qkey}` given twice in `<{qname}>`"));
                 }
                 attrs.push((key, decode(raw, v)?));
                 j = v + len + 1;
+            }
+            if stack.len() >= max_depth {
+                return Err(XmlError {
+                    offset: start,
+                    message: format!("<{qname}> is nested deeper than {max_depth} elements"),
+                    too_deep: true,
+                });
             }
             let el = Element { name, attrs, start, end: j, children: Vec::new() };
             i = j;
@@ -275,10 +317,10 @@ pub(crate) fn parse(src: &str) -> Result<Element<'_>, XmlError> {
     if let Some(open) = stack.last() {
         return err(
             src.len(),
-            format!("end of file inside `<{}>` (opened on line {})", open.name, line_col(src, open.start).0),
+            format!("end of file inside `<{}>` (opened on line {})", clip(open.name), line_col(src, open.start).0),
         );
     }
-    root.ok_or(XmlError { offset: 0, message: "no root element".into() })
+    root.ok_or(XmlError { offset: 0, message: "no root element".into(), too_deep: false })
 }
 
 /// How deep the returned tree goes: the root, its children and theirs (`<robot>`, `<joint>`,
@@ -326,7 +368,7 @@ mod tests {
     #[test]
     fn structure_positions_and_entities() {
         let src = "<?xml version=\"1.0\"?>\n<!-- c -->\n<robot name='r &amp; &#x41;'>\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"fixed\"><![CDATA[<x>]]>text</joint>\n</robot>\n";
-        let root = parse(src).unwrap();
+        let root = parse(src, 64).unwrap();
         assert_eq!(root.name, "robot");
         assert_eq!(root.attr("name"), Some("r & A"));
         assert_eq!(root.children.len(), 2);
@@ -353,7 +395,7 @@ mod tests {
             "</a>",
             "< a/>",
         ] {
-            assert!(parse(bad).is_err(), "{bad:?} parsed");
+            assert!(parse(bad, 64).is_err(), "{bad:?} parsed");
         }
     }
 }

@@ -105,7 +105,9 @@ fn floating_and_planar_joints_are_errors_or_fixed_on_request() {
         assert_mentions(&e, &["joint `free`", kind, &path.display().to_string(), "(line 4)", "floating_as_fixed"]);
 
         let lenient = LoadOptions { floating_as_fixed: true, ..Default::default() };
-        let rig = parse_str(&xml, &lenient).unwrap().chain("a", "b").unwrap();
+        // The whole tree: `chain("a", "b")` would be an error now, as a chain without a
+        // movable joint (issue 12).
+        let rig = parse_str(&xml, &lenient).unwrap().whole_tree().unwrap();
         assert_eq!(rig.dof(), 0);
         assert_eq!(rig.joints()[0].kind, JointKind::Fixed);
         // Fixed at its origin.
