@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 pub use kinetik_core::At;
 
+use crate::quote::clip;
+
 /// Everything that can go wrong reading, converting or writing BVH.
 ///
 /// Every message names the file (when loading from one), the line, and the joint, channel or
@@ -27,7 +29,7 @@ pub enum BvhError {
     },
     /// A token where another was needed: a missing `{` or `}`, a keyword out of place, a
     /// second `OFFSET` or `CHANNELS` in one joint, a missing joint name.
-    #[error("unexpected `{found}`{at}: expected {expected}")]
+    #[error("unexpected `{f}`{at}: expected {expected}", f = clip(.found))]
     Syntax {
         /// The token found.
         found: String,
@@ -47,7 +49,9 @@ pub enum BvhError {
     /// A `CHANNELS` entry that is not one of `Xposition`, `Yposition`, `Zposition`,
     /// `Xrotation`, `Yrotation`, `Zrotation` (in any letter case).
     #[error(
-        "joint `{joint}`{at}: `{token}` is not a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)"
+        "joint `{j}`{at}: `{t}` is not a channel name (Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)",
+        j = clip(.joint),
+        t = clip(.token)
     )]
     UnknownChannel {
         /// The joint.
@@ -58,7 +62,7 @@ pub enum BvhError {
         at: At,
     },
     /// The same channel listed twice for one joint.
-    #[error("joint `{joint}`{at}: channel `{token}` is listed twice")]
+    #[error("joint `{j}`{at}: channel `{t}` is listed twice", j = clip(.joint), t = clip(.token))]
     DuplicateChannel {
         /// The joint.
         joint: String,
@@ -68,7 +72,7 @@ pub enum BvhError {
         at: At,
     },
     /// A `CHANNELS` count that is not an integer from 0 to 6.
-    #[error("joint `{joint}`{at}: CHANNELS count `{token}` is not an integer from 0 to 6")]
+    #[error("joint `{j}`{at}: CHANNELS count `{t}` is not an integer from 0 to 6", j = clip(.joint), t = clip(.token))]
     ChannelCount {
         /// The joint.
         joint: String,
@@ -78,7 +82,7 @@ pub enum BvhError {
         at: At,
     },
     /// A token that should be a number (or a frame count) and does not parse.
-    #[error("{what}{at}: `{token}` is not a number")]
+    #[error("{what}{at}: `{t}` is not a number", t = clip(.token))]
     InvalidNumber {
         /// Which value, e.g. ``OFFSET of joint `Hips` `` or ``frame 3, channel `Hips.Xrotation` ``.
         what: String,
@@ -88,7 +92,7 @@ pub enum BvhError {
         at: At,
     },
     /// NaN or infinity (written as such, or overflowing `f64`) where a finite number is needed.
-    #[error("{what}{at}: `{token}` is not finite")]
+    #[error("{what}{at}: `{t}` is not finite", t = clip(.token))]
     NonFinite {
         /// Which value.
         what: String,
@@ -98,7 +102,7 @@ pub enum BvhError {
         at: At,
     },
     /// Two joints with the same name (links are named after joints, so names must be unique).
-    #[error("joint `{name}`{at}: duplicate joint name (first defined on line {first_line})")]
+    #[error("joint `{n}`{at}: duplicate joint name (first defined on line {first_line})", n = clip(.name))]
     DuplicateJoint {
         /// The repeated name.
         name: String,
@@ -155,6 +159,37 @@ pub enum BvhError {
         name: &'static str,
         /// What is wrong with it.
         reason: String,
+    },
+    /// A hierarchy beyond the caps that keep a rig within kinetik's range: joints nested deeper
+    /// than [`MAX_DEPTH`](crate::MAX_DEPTH), more joints and End Sites than
+    /// [`MAX_JOINTS`](crate::MAX_JOINTS), or more channels than
+    /// [`MAX_CHANNELS`](crate::MAX_CHANNELS). Found while reading, before anything of that size
+    /// is allocated.
+    #[error("{element}{at}: {what} (at most {max})")]
+    TooLarge {
+        /// The joint (or End Site) where the cap was crossed, e.g. ``joint `LeftToe` ``.
+        element: String,
+        /// Which cap, e.g. `joints nested deeper than kinetik_bvh::MAX_DEPTH`.
+        what: &'static str,
+        /// The cap.
+        max: usize,
+        /// File and line of the `JOINT`, `End Site` or `CHANNELS` that crossed it.
+        at: At,
+    },
+    /// An OFFSET or a position-channel value beyond
+    /// [`LENGTH_LIMIT`](kinetik_core::LENGTH_LIMIT) (±1e100, in file units, and in rig units
+    /// once multiplied by [`Bvh::scale`](crate::Bvh::scale)), where forward kinematics would
+    /// overflow.
+    #[error("{what}{at}: {value:e} is beyond ±{limit:e} (kinetik_core::LENGTH_LIMIT)")]
+    OutOfRange {
+        /// Which value, e.g. ``OFFSET y of joint `Knee` `` or ``frame 3, channel `Hips.Xposition` ``.
+        what: String,
+        /// The value (times the scale, where that is what overflows).
+        value: f64,
+        /// The largest magnitude allowed.
+        limit: f64,
+        /// File and line (of the OFFSET or the frame row; of the joint after a scale change).
+        at: At,
     },
     /// An error from kinetik-core while building the rig (e.g. a BVH joint whose name clashes
     /// with the base link or with a generated link name), with the BVH joint it concerns.

@@ -51,6 +51,20 @@
 //! joint or token. Nothing here panics on any input, and nesting depth is not limited by the
 //! stack (the parser and writer are iterative).
 //!
+//! # Limits on hostile input
+//!
+//! - At most [`MAX_DEPTH`] (256) nested joints, [`MAX_JOINTS`] (10 000) joints and End Sites
+//!   together, and [`MAX_CHANNELS`] (2000, [`kinetik_core::MAX_DOF`]) channels: beyond them, a
+//!   [`BvhError::TooLarge`] at the `JOINT`, `End Site` or `CHANNELS` line, found before anything
+//!   of that size is allocated.
+//! - OFFSETs and position-channel values beyond [`kinetik_core::LENGTH_LIMIT`] (±1e100) are
+//!   [`BvhError::OutOfRange`] (file, line, joint or frame and channel), and so is a
+//!   [`Bvh::set_scale`] that would take one beyond it; forward kinematics then stays finite.
+//!   Rotation values may be any finite number of degrees.
+//! - Memory is sized by the text read, never by the `Frames:` header.
+//! - Error messages quote at most 48 characters of a token or name; longer ones are cut to
+//!   their first 40 characters and `… (N bytes)`.
+//!
 //! # Semantics (and their source)
 //!
 //! A joint's transform relative to its parent joint's frame is
@@ -115,16 +129,47 @@
 
 mod error;
 mod parse;
+mod quote;
 mod write;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
 use kinetik_core::nalgebra::{Isometry3, Vector3};
-use kinetik_core::{JointKind, JointSpec, Rig, RigBuilder};
+use kinetik_core::{JointKind, JointSpec, LENGTH_LIMIT, Rig, RigBuilder};
 
 pub use error::{At, BvhError};
 pub use write::{write, write_file};
+
+use quote::clip;
+
+/// The deepest joint nesting a hierarchy may have, a `ROOT` being depth 1: 256. Motion-capture
+/// skeletons stay below 20 (hips, spine, shoulder, arm, forearm, hand and three finger bones
+/// is 12). Deeper files are [`BvhError::TooLarge`] at the `JOINT` that crosses the cap.
+pub const MAX_DEPTH: usize = 256;
+
+/// The most `ROOT`s, `JOINT`s and `End Site`s a hierarchy may have together: 10 000 (a full
+/// body with fingers and face has a few hundred). Each becomes a link of the rig.
+pub const MAX_JOINTS: usize = 10_000;
+
+/// The most channels a hierarchy may have: [`kinetik_core::MAX_DOF`] (2000), since each channel
+/// is a parameter of the rig. A file with more is refused at its `CHANNELS` line, before
+/// anything of that size is allocated.
+pub const MAX_CHANNELS: usize = kinetik_core::MAX_DOF;
+
+/// The largest position-channel value (in magnitude) of the motion, where it is, for checking
+/// a new scale without reading every frame again.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MaxPosition {
+    /// `|value|`, file units.
+    pub value: f64,
+    /// 0-based frame.
+    pub frame: usize,
+    /// Column in a row.
+    pub column: usize,
+    /// Line of the frame row, when read from text.
+    pub line: Option<usize>,
+}
 
 /// One BVH channel: a translation along or a rotation about an axis of the joint's frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -245,6 +290,8 @@ pub struct Bvh {
     theta_rotation: Vec<bool>,
     scale: f64,
     base_link: String,
+    /// The largest position-channel value of `data`, if there is one.
+    max_position: Option<MaxPosition>,
 }
 
 /// Reads and checks the BVH file at `path`. Error messages name the file.
@@ -304,6 +351,7 @@ impl Bvh {
             theta_rotation,
             scale: 1.0,
             base_link: "world".to_owned(),
+            max_position: None,
         }
     }
 
@@ -356,12 +404,42 @@ impl Bvh {
 
     /// Sets the unit scale used by [`rig`](Bvh::rig), [`frame`](Bvh::frame) and
     /// [`with_frames`](Bvh::with_frames), e.g. 0.01 for a file in centimetres and a rig in
-    /// metres. Must be finite and > 0. The file's own numbers are not changed.
+    /// metres. Must be finite and > 0, and keep every OFFSET and position value within
+    /// ±[`LENGTH_LIMIT`] once scaled ([`BvhError::OutOfRange`] naming the first that is not; the
+    /// scale is then unchanged). The file's own numbers are not changed.
     pub fn set_scale(&mut self, scale: f64) -> Result<(), BvhError> {
         if !(scale.is_finite() && scale > 0.0) {
             return Err(BvhError::InvalidOption {
                 name: "scale",
                 reason: format!("must be finite and > 0, got {scale}"),
+            });
+        }
+        for j in &self.joints {
+            let offsets = std::iter::once(("OFFSET".to_owned(), &j.offset))
+                .chain(j.end_sites.iter().enumerate().map(|(k, e)| (format!("OFFSET of End Site {}", k + 1), e)));
+            for (field, o) in offsets {
+                for (c, &v) in ["x", "y", "z"].iter().zip(o.iter()) {
+                    if (v * scale).abs() > LENGTH_LIMIT {
+                        return Err(BvhError::OutOfRange {
+                            what: format!("{field} {c} of joint `{}` × scale {scale:e}", clip(&j.name)),
+                            value: v * scale,
+                            limit: LENGTH_LIMIT,
+                            at: At { file: self.file.clone(), line: (j.line > 0).then_some(j.line) },
+                        });
+                    }
+                }
+            }
+        }
+        if let Some(m) = self.max_position
+            && m.value * scale > LENGTH_LIMIT
+        {
+            let name = self.column_channel(m.column).map(|(j, c)| channel_joint_name(&j.name, c)).unwrap_or_default();
+            let v = self.data[m.frame * self.channels + m.column];
+            return Err(BvhError::OutOfRange {
+                what: format!("frame {}, channel `{}` × scale {scale:e}", m.frame, clip(&name)),
+                value: v * scale,
+                limit: LENGTH_LIMIT,
+                at: At { file: self.file.clone(), line: m.line },
             });
         }
         self.scale = scale;
@@ -435,10 +513,12 @@ impl Bvh {
     /// The same hierarchy (and frame time, scale, base link) with the motion replaced by
     /// `frames`, given as joint values of [`rig`](Bvh::rig) (θ order, radians, rig units):
     /// rotations are stored in degrees, positions divided by the scale. Each frame must have
-    /// [`channel_count`](Bvh::channel_count) finite values.
+    /// [`channel_count`](Bvh::channel_count) finite values, positions within ±[`LENGTH_LIMIT`]
+    /// both in rig and in file units (so that the written file reads back).
     pub fn with_frames(&self, frames: Vec<Vec<f64>>) -> Result<Bvh, BvhError> {
-        let mut data = Vec::with_capacity(frames.len() * self.channels);
+        let mut data = Vec::with_capacity(frames.len().saturating_mul(self.channels));
         let mut row = vec![0.0; self.channels];
+        let mut max_position: Option<MaxPosition> = None;
         for (i, theta) in frames.iter().enumerate() {
             if theta.len() != self.channels {
                 return Err(BvhError::InvalidFrame {
@@ -450,19 +530,35 @@ impl Bvh {
                 theta.iter().zip(&self.theta_columns).zip(&self.theta_rotation).enumerate()
             {
                 let x = if rotation { v.to_degrees() } else { v / self.scale };
+                let name = || {
+                    let n = self.column_channel(col).map(|(j, c)| channel_joint_name(&j.name, c)).unwrap_or_default();
+                    clip(&n).into_owned()
+                };
                 if !x.is_finite() {
-                    let name =
-                        self.column_channel(col).map(|(j, c)| channel_joint_name(&j.name, c)).unwrap_or_default();
                     return Err(BvhError::InvalidFrame {
                         frame: i,
-                        message: format!("θ[{d}] (`{name}`) is not finite ({v})"),
+                        message: format!("θ[{d}] (`{}`) is not finite ({v})", name()),
                     });
+                }
+                if !rotation {
+                    if v.abs() > LENGTH_LIMIT || x.abs() > LENGTH_LIMIT {
+                        return Err(BvhError::InvalidFrame {
+                            frame: i,
+                            message: format!(
+                                "θ[{d}] (`{}`) is {v:e}, {x:e} in file units: beyond ±{LENGTH_LIMIT:e} (kinetik_core::LENGTH_LIMIT)",
+                                name()
+                            ),
+                        });
+                    }
+                    if max_position.is_none_or(|m| x.abs() > m.value) {
+                        max_position = Some(MaxPosition { value: x.abs(), frame: i, column: col, line: None });
+                    }
                 }
                 row[col] = x;
             }
             data.extend_from_slice(&row);
         }
-        Ok(Bvh { frame_count: frames.len(), data, ..self.clone() })
+        Ok(Bvh { frame_count: frames.len(), data, max_position, ..self.clone() })
     }
 
     /// The rig of the hierarchy (see the crate documentation for its links, joints and names).
@@ -515,7 +611,9 @@ impl Bvh {
             kinetik_core::Error::TwoParents { link, .. } => Some(link.as_str()),
             kinetik_core::Error::Cycle { joint } | kinetik_core::Error::ZeroAxis { joint } => Some(joint.as_str()),
             // "origin x of joint `Hips.Xposition`": the name between the backticks.
-            kinetik_core::Error::NonFinite { what, .. } => what.split('`').nth(1),
+            kinetik_core::Error::NonFinite { what, .. } | kinetik_core::Error::OutOfRange { what, .. } => {
+                what.split('`').nth(1)
+            }
             _ => None,
         };
         let owner = name.and_then(|n| {
@@ -527,7 +625,7 @@ impl Bvh {
         });
         match owner {
             Some(j) => BvhError::Core {
-                element: format!("joint `{}`", j.name),
+                element: format!("joint `{}`", clip(&j.name)),
                 at: At { file: self.file.clone(), line: (j.line > 0).then_some(j.line) },
                 source: Box::new(e),
             },

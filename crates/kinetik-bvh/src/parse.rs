@@ -4,8 +4,11 @@
 use std::collections::HashMap;
 use std::path::PathBuf;
 
+use kinetik_core::LENGTH_LIMIT;
+
 use crate::error::{At, BvhError};
-use crate::{Bvh, BvhJoint, Channel};
+use crate::quote::clip;
+use crate::{Bvh, BvhJoint, Channel, MAX_CHANNELS, MAX_DEPTH, MAX_JOINTS, MaxPosition};
 
 /// A whitespace-separated token (`{` and `}` are always tokens of their own) and its line.
 #[derive(Debug, Clone, Copy)]
@@ -130,12 +133,22 @@ impl<'a> Parser<'a> {
         }
     }
 
+    /// A finite number within ±[`LENGTH_LIMIT`]: an OFFSET or a position-channel value.
+    fn length(&self, tok: Tok<'_>, what: impl Fn() -> String) -> Result<f64, BvhError> {
+        let v = self.number(tok, &what)?;
+        if v.abs() > LENGTH_LIMIT {
+            return Err(BvhError::OutOfRange { what: what(), value: v, limit: LENGTH_LIMIT, at: self.at(tok.line) });
+        }
+        Ok(v)
+    }
+
+    /// `owner` is already quoted (clipped), e.g. ``joint `Knee` ``.
     fn offset(&mut self, owner: &str) -> Result<[f64; 3], BvhError> {
         let mut v = [0.0; 3];
         for (k, c) in ["x", "y", "z"].iter().enumerate() {
             let what = || format!("OFFSET {c} of {owner}");
             let t = self.next(&what())?;
-            v[k] = self.number(t, what)?;
+            v[k] = self.length(t, what)?;
         }
         Ok(v)
     }
@@ -150,7 +163,7 @@ impl<'a> Parser<'a> {
             self.lx.cur = &cur[end..];
             return Ok(words.join(" "));
         }
-        let expected = format!("a joint name after `{}`", keyword.text);
+        let expected = format!("a joint name after `{}`", clip(keyword.text));
         let t = self.next(&expected)?;
         if t.text == "{" || t.text == "}" {
             return Err(self.syntax(t, expected));
@@ -158,15 +171,24 @@ impl<'a> Parser<'a> {
         Ok(t.text.to_owned())
     }
 
-    fn channels(&mut self, d: &mut Draft) -> Result<(), BvhError> {
+    /// Reads the count and names after `CHANNELS`; `before` channels come earlier in the file.
+    fn channels(&mut self, d: &mut Draft, before: usize) -> Result<(), BvhError> {
         let name = d.joint.name.clone();
-        let t = self.next(&format!("the CHANNELS count of joint `{name}`"))?;
+        let t = self.next(&format!("the CHANNELS count of joint `{}`", clip(&name)))?;
         let n = match t.text.parse::<usize>() {
             Ok(n) if n <= 6 => n,
             _ => return Err(BvhError::ChannelCount { joint: name, token: t.text.to_owned(), at: self.at(t.line) }),
         };
+        if before + n > MAX_CHANNELS {
+            return Err(BvhError::TooLarge {
+                element: format!("joint `{}`", clip(&name)),
+                what: "more channels than kinetik_bvh::MAX_CHANNELS (kinetik_core::MAX_DOF, a rig's parameter cap)",
+                max: MAX_CHANNELS,
+                at: self.at(t.line),
+            });
+        }
         for _ in 0..n {
-            let t = self.next(&format!("a channel name of joint `{name}`"))?;
+            let t = self.next(&format!("a channel name of joint `{}`", clip(&name)))?;
             let Some(ch) = Channel::from_name(t.text) else {
                 return Err(BvhError::UnknownChannel { joint: name, token: t.text.to_owned(), at: self.at(t.line) });
             };
@@ -179,7 +201,7 @@ impl<'a> Parser<'a> {
     }
 
     fn end_site(&mut self, parent: &str) -> Result<[f64; 3], BvhError> {
-        let owner = format!("End Site of `{parent}`");
+        let owner = format!("End Site of `{}`", clip(parent));
         self.expect("Site", "`Site` after `End`")?;
         self.expect("{", &format!("`{{` opening the {owner}"))?;
         let mut offset = None;
@@ -205,11 +227,27 @@ impl<'a> Parser<'a> {
         let mut by_name: HashMap<String, usize> = HashMap::new();
         let mut stack: Vec<usize> = Vec::new();
         let mut file_columns = 0usize;
+        // Joints and End Sites so far, for MAX_JOINTS.
+        let mut nodes = 0usize;
         loop {
             // Open a root, then read bodies until its closing brace.
             let mut opening = Some((root_kw, None));
             while let Some((kw, parent)) = opening.take() {
                 let name = self.name(kw)?;
+                // Refused before the joint is stored, so a hostile file allocates nothing more.
+                let too_large = |what, max| BvhError::TooLarge {
+                    element: format!("joint `{}`", clip(&name)),
+                    what,
+                    max,
+                    at: self.at(kw.line),
+                };
+                if stack.len() >= MAX_DEPTH {
+                    return Err(too_large("joints nested deeper than kinetik_bvh::MAX_DEPTH", MAX_DEPTH));
+                }
+                nodes += 1;
+                if nodes > MAX_JOINTS {
+                    return Err(too_large("more joints and End Sites than kinetik_bvh::MAX_JOINTS", MAX_JOINTS));
+                }
                 if let Some(&first) = by_name.get(&name) {
                     return Err(BvhError::DuplicateJoint {
                         name,
@@ -217,7 +255,7 @@ impl<'a> Parser<'a> {
                         first_line: drafts[first].joint.line,
                     });
                 }
-                self.expect("{", &format!("`{{` after {} `{name}`", kw.text))?;
+                self.expect("{", &format!("`{{` after {} `{}`", kw.text, clip(&name)))?;
                 by_name.insert(name.clone(), drafts.len());
                 stack.push(drafts.len());
                 drafts.push(Draft {
@@ -238,7 +276,8 @@ impl<'a> Parser<'a> {
                     let jname = drafts[top].joint.name.clone();
                     let expected = || {
                         format!(
-                            "OFFSET, CHANNELS, JOINT, End Site or `}}` closing joint `{jname}` (opened on line {})",
+                            "OFFSET, CHANNELS, JOINT, End Site or `}}` closing joint `{}` (opened on line {})",
+                            clip(&jname),
                             drafts[top].joint.line
                         )
                     };
@@ -247,22 +286,32 @@ impl<'a> Parser<'a> {
                     };
                     if (is(&t, "OFFSET") && drafts[top].has_offset) || (is(&t, "CHANNELS") && drafts[top].has_channels)
                     {
-                        return Err(
-                            self.syntax(t, format!("one {} per joint (joint `{jname}` already has one)", t.text))
-                        );
+                        return Err(self.syntax(
+                            t,
+                            format!("one {} per joint (joint `{}` already has one)", t.text, clip(&jname)),
+                        ));
                     } else if is(&t, "OFFSET") {
-                        drafts[top].joint.offset = self.offset(&format!("joint `{jname}`"))?;
+                        drafts[top].joint.offset = self.offset(&format!("joint `{}`", clip(&jname)))?;
                         drafts[top].has_offset = true;
                     } else if is(&t, "CHANNELS") {
                         let d = &mut drafts[top];
                         d.has_channels = true;
                         d.file_column = file_columns;
-                        self.channels(d)?;
+                        self.channels(d, file_columns)?;
                         file_columns += d.joint.channels.len();
                     } else if is(&t, "JOINT") {
                         opening = Some((t, Some(top)));
                         break;
                     } else if is(&t, "End") {
+                        nodes += 1;
+                        if nodes > MAX_JOINTS {
+                            return Err(BvhError::TooLarge {
+                                element: format!("End Site of `{}`", clip(&jname)),
+                                what: "more joints and End Sites than kinetik_bvh::MAX_JOINTS",
+                                max: MAX_JOINTS,
+                                at: self.at(t.line),
+                            });
+                        }
                         let e = self.end_site(&jname)?;
                         drafts[top].joint.end_sites.push(e);
                     } else if t.text == "}" {
@@ -336,7 +385,17 @@ impl<'a> Parser<'a> {
         for (canon, &file) in canon_to_file.iter().enumerate() {
             file_to_canon[file] = canon;
         }
-        let mut data: Vec<f64> = Vec::with_capacity(channels.saturating_mul(declared).min(1 << 22));
+        // Sized by what the rest of the text can hold (a value and a separator are at least two
+        // bytes), never by the header: `Frames: 999999999999` alone must not allocate.
+        let room = (self.lx.cur.len() + self.lx.rest.len()) / 2 + 1;
+        let mut data: Vec<f64> = Vec::with_capacity(channels.saturating_mul(declared).min(room));
+        let mut is_position = vec![false; channels];
+        for j in &joints {
+            for (k, c) in j.channels.iter().enumerate() {
+                is_position[j.column + k] = !c.is_rotation();
+            }
+        }
+        let mut max_position: Option<MaxPosition> = None;
         let mut row = vec![0.0; channels];
         let mut rows = 0usize;
         // Without channels a frame is an empty line; they are counted so that `Frames:` cannot
@@ -364,13 +423,19 @@ impl<'a> Parser<'a> {
                         frame: rows,
                         expected: channels,
                         got,
-                        detail: format!("`{tok}` is one value too many"),
+                        detail: format!("`{}` is one value too many", clip(tok)),
                         at: self.at(line),
                     });
                 }
                 let col = file_to_canon[n];
-                let what = || format!("frame {rows}, channel `{}`", channel_name(col));
-                row[col] = self.number(Tok { text: tok, line }, what)?;
+                let what = || format!("frame {rows}, channel `{}`", clip(&channel_name(col)));
+                let tok = Tok { text: tok, line };
+                // Rotations may be any finite number of degrees; positions are lengths.
+                let v = if is_position[col] { self.length(tok, what)? } else { self.number(tok, what)? };
+                if is_position[col] && max_position.is_none_or(|m| v.abs() > m.value) {
+                    max_position = Some(MaxPosition { value: v.abs(), frame: rows, column: col, line: Some(line) });
+                }
+                row[col] = v;
                 n += 1;
             }
             if n < channels {
@@ -378,7 +443,7 @@ impl<'a> Parser<'a> {
                     frame: rows,
                     expected: channels,
                     got: n,
-                    detail: format!("no value for channel `{}`", channel_name(file_to_canon[n])),
+                    detail: format!("no value for channel `{}`", clip(&channel_name(file_to_canon[n]))),
                     at: self.at(line),
                 });
             }
@@ -399,7 +464,9 @@ impl<'a> Parser<'a> {
                 at: self.at(frames_line),
             });
         }
-        Ok(Bvh::from_parts(self.file, joints, frame_time, declared, data))
+        let mut bvh = Bvh::from_parts(self.file, joints, frame_time, declared, data);
+        bvh.max_position = max_position;
+        Ok(bvh)
     }
 
     /// Reads a label such as `Frame Time:` however it is split into tokens (`Frame Time:`,

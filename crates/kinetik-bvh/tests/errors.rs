@@ -263,11 +263,12 @@ fn name_clashes_in_the_rig_name_the_joint_and_line() {
 
 #[test]
 fn offsets_overflowing_with_the_scale_name_the_joint() {
-    let mut bvh = parse_str(&with_line(8, "    OFFSET 0 -1e300 0")).unwrap();
-    bvh.set_scale(1e10).unwrap();
-    let e = bvh.rig().unwrap_err();
-    assert!(matches!(e, BvhError::Core { .. }), "{e:?}");
-    assert!(e.to_string().contains("joint `Knee` (line 6)"), "{e}");
+    // -1e95 × 1e10 is beyond kinetik-core's LENGTH_LIMIT (1e100): since issue 12 set_scale
+    // refuses it (before, rig() did, and an OFFSET of -1e300 is now refused when read).
+    let mut bvh = parse_str(&with_line(8, "    OFFSET 0 -1e95 0")).unwrap();
+    let e = bvh.set_scale(1e10).unwrap_err();
+    assert!(matches!(e, BvhError::OutOfRange { .. }), "{e:?}");
+    assert!(e.to_string().contains("joint `Knee` × scale 1e10 (line 6)"), "{e}");
 }
 
 #[test]

@@ -260,7 +260,9 @@ fn extreme_numbers_are_written_exactly() {
 
 #[test]
 fn a_deep_chain_parses_and_writes_without_recursion() {
-    let n = 20_000;
+    // As deep as a file may be (issue 12: 20 000 used to be read, and its 20 000-parameter rig
+    // built; now deeper files are refused, see issue_12_hostile_input.rs).
+    let n = kinetik_bvh::MAX_DEPTH;
     let mut text = String::from("HIERARCHY\n");
     for i in 0..n {
         text += &format!("{} J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n", if i == 0 { "ROOT" } else { "JOINT" });
