@@ -10,9 +10,10 @@
 #    (`cargo install cargo-fuzz`): the targets in fuzz/ (urdf, bvh, csv). On the stable toolchain
 #    they build with `--sanitizer none`, which needs no nightly: libFuzzer's coverage guidance
 #    works; only the sanitizers are off (safe Rust needs none to find a panic). Seed corpora are
-#    the test data files (URDF, BVH) and a few CSV files written here. A crash stops that target
-#    and leaves the input in fuzz/artifacts/TARGET/ (reproduce: cargo fuzz run --sanitizer none
-#    TARGET fuzz/artifacts/TARGET/crash-...).
+#    the test data files (URDF, BVH), hostile files written here (deep nesting, huge numbers:
+#    issue 12) and a few CSV files; fuzz/dict/{urdf,bvh}.dict are the targets' dictionaries. A
+#    crash stops that target and leaves the input in fuzz/artifacts/TARGET/ (reproduce:
+#    cargo fuzz run --sanitizer none TARGET fuzz/artifacts/TARGET/crash-...).
 # 2. The proptest-based fuzz tests, always: crates/kinetik-urdf/tests/fuzz.rs,
 #    crates/kinetik-bvh/tests/fuzz.rs and crates/kinetik-cli/tests/fuzz_csv.rs, run in batches
 #    under `timeout` until the time is up (a batch cut off by the timeout is not counted), each
@@ -36,6 +37,23 @@ seed_corpus() {
   mkdir -p fuzz/corpus/urdf fuzz/corpus/bvh fuzz/corpus/csv
   cp crates/kinetik-urdf/tests/data/*.urdf fuzz/corpus/urdf/ 2>/dev/null || true
   cp crates/kinetik-bvh/tests/data/*.bvh fuzz/corpus/bvh/ 2>/dev/null || true
+  # Hostile seeds (issue 12): nesting far beyond the caps (URDF 64 elements, BVH 256 joints),
+  # lengths at and beyond LENGTH_LIMIT (1e100), huge axes and angles, a huge frame count. They
+  # are larger than libFuzzer's default -max_len (4096), which then grows to fit them.
+  local deep_x="" close_x="" k
+  for ((k = 0; k < 3000; k++)); do deep_x+="<x>"; close_x+="</x>"; done
+  printf '<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="fixed"><parent link="a"/><child link="b"/>%s%s</joint></robot>\n' \
+    "$deep_x" "$close_x" > fuzz/corpus/urdf/hostile-deep.urdf
+  printf '%s\n' '<robot name="r"><link name="a"/><link name="b"/><link name="c"/>' \
+    '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="1e100 -1e100 1e308" rpy="1e300 -1e308 1.7976931348623157e308"/><axis xyz="0 1e200 1e200"/><limit lower="-1e308" upper="1e308" effort="1" velocity="1"/></joint>' \
+    '<joint name="p" type="prismatic"><parent link="b"/><child link="c"/><axis xyz="1e-300 0 0"/><limit lower="-1e101" upper="1e100" effort="1" velocity="1"/><mimic joint="j" multiplier="1e308" offset="-1e100"/></joint>' \
+    '</robot>' > fuzz/corpus/urdf/hostile-numbers.urdf
+  {
+    printf 'HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n'
+    for ((k = 1; k < 300; k++)); do printf 'JOINT J%d { OFFSET 0 1e100 0 CHANNELS 1 Zrotation\n' "$k"; done
+    for ((k = 0; k < 300; k++)); do printf '}\n'; done
+    printf 'MOTION\nFrames: 999999999999\nFrame Time: 0.01\n1e308 -1e100 1e101 1e308 -1e308 1.7976931348623157e308\n'
+  } > fuzz/corpus/bvh/hostile.bvh
   printf 'q0,q1,q2,q3,q4,q5,q6\n0,0,0,-1,0,1,0\n0.1,0.2,0.3,-1.5,0,1.2,0.4\n' > fuzz/corpus/csv/configs.csv
   printf 'x,y,z,qw,qx,qy,qz\n0.3,0,0.5,0,1,0,0\n0.3,0.1,0.5,0,1,0,0\n' > fuzz/corpus/csv/targets.csv
   printf 'hand.x,hand.y,hand.z,hand.qw,hand.qx,hand.qy,hand.qz\r\n1,2,3,1,0,0,0\r\n' > fuzz/corpus/csv/prefixed.csv
@@ -52,8 +70,10 @@ libfuzzer() {
   (cd fuzz && cargo fuzz build --sanitizer none) || { echo "libfuzzer: build failed"; status=1; return; }
   for t in urdf bvh csv; do
     local log="fuzz/target/$t.log"
+    local dict=()
+    [ -f "fuzz/dict/$t.dict" ] && dict=("-dict=dict/$t.dict")
     (cd fuzz && timeout $((SECS + 120)) cargo fuzz run --sanitizer none "$t" -- \
-      -max_total_time="$SECS" -print_final_stats=1 -rss_limit_mb=2048) >"$log" 2>&1
+      -max_total_time="$SECS" -print_final_stats=1 -rss_limit_mb=2048 "${dict[@]}") >"$log" 2>&1
     local rc=$?
     local execs
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)

@@ -1,7 +1,8 @@
 //! Malformed input never panics: arbitrary strings, arbitrary bytes, BVH-like token soup, and
 //! random damage to (and truncation of) a valid file all give `Ok` or `Err`. Every `Ok` must
-//! also convert (rig, frames, FK) without panicking, and write back to text that parses to the
-//! same hierarchy and motion.
+//! also convert (rig, frames, FK) without panicking, give finite FK at its frames and its zero
+//! pose, and write back to text that parses to the same hierarchy and motion; every `Err`'s
+//! message stays short, whatever the input (issue 12).
 
 mod common;
 
@@ -12,14 +13,25 @@ use proptest::prelude::*;
 const WALK: &str = include_str!("data/walk.bvh");
 
 fn exercise(text: &str) {
-    let Ok(bvh) = parse_str(text) else {
-        return;
+    let bvh = match parse_str(text) {
+        Ok(bvh) => bvh,
+        Err(e) => {
+            // Quoted input is cut (48 characters at most per quote).
+            let msg = e.to_string();
+            assert!(msg.len() < 1024, "a {}-byte message: {}", msg.len(), &msg[..1024]);
+            return;
+        }
     };
     if let Ok(rig) = bvh.rig() {
         let mut k = Kinematics::new(&rig);
-        for theta in bvh.frames().iter().take(8) {
+        let frames = bvh.frames();
+        for theta in frames.iter().take(8).chain([&rig.zero_pose()]) {
             assert_eq!(theta.len(), rig.dof());
-            let _ = k.update(&rig, theta);
+            // Whatever loads is within kinetik-core's ranges, so FK is finite.
+            k.update(&rig, theta).unwrap_or_else(|e| panic!("a loaded frame is refused: {e}"));
+            for f in k.frames() {
+                assert!(f.to_homogeneous().iter().all(|x| x.is_finite()), "FK not finite: {f}");
+            }
         }
     }
     let _ = bvh.with_frames(bvh.frames());
@@ -55,6 +67,8 @@ fn bvhish() -> impl Strategy<Value = String> {
         Just("OFFSET 0 1 2\n"),
         Just("OFFSET 0 0 0 "),
         Just("OFFSET 1e308 -1e308 nan\n"),
+        Just("OFFSET 1e100 -1e100 1e100\n"),
+        Just("OFFSET 0 1.5e100 0\n"),
         Just("CHANNELS 3 Zrotation Xrotation Yrotation\n"),
         Just("CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"),
         Just("CHANNELS 0\n"),
@@ -67,11 +81,15 @@ fn bvhish() -> impl Strategy<Value = String> {
         Just("1 2 3\n"),
         Just("0 0 0 0 0 0\n"),
         Just("1.79e308 -4e-320 -0\n"),
+        Just("1e100 -1e100 1e308 -1.7976931348623157e308 1e101 0\n"),
         Just("\r\n"),
         Just("\t"),
     ]
     .prop_map(str::to_owned);
-    let piece = prop_oneof![4 => piece, 1 => "[ -~]{0,6}"];
+    // Deep nesting (the cap is 256 joints) and a long token (issue 12).
+    let deep: String = (0..300).map(|i| format!("JOINT D{i} {{ OFFSET 0 1 0 CHANNELS 1 Zrotation\n")).collect();
+    let hostile = prop_oneof![Just(deep), Just("x".repeat(5000))];
+    let piece = prop_oneof![8 => piece, 2 => "[ -~]{0,6}", 1 => hostile];
     prop::collection::vec(piece, 0..40).prop_map(|v| v.concat())
 }
 

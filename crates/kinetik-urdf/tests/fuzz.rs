@@ -1,23 +1,49 @@
 //! Malformed input never panics: arbitrary strings, arbitrary bytes, and random damage to the
 //! real Panda file all give `Ok` or `Err`. Every `Ok` must then build its whole tree (or fail
-//! cleanly) too.
+//! cleanly) too, and every rig built must give finite FK at its zero and mid poses; every
+//! `Err`'s message stays short, whatever the input (issue 12).
 
-use kinetik_urdf::{LoadOptions, parse_str};
+use kinetik_core::{Kinematics, Rig};
+use kinetik_urdf::{LoadOptions, UrdfError, parse_str};
 use proptest::prelude::*;
 
 const PANDA: &str = include_str!("data/panda.urdf");
 
+/// An accepted rig is within kinetik-core's ranges, so FK is finite at its zero and mid poses.
+fn check_rig(r: Result<Rig, UrdfError>) {
+    let rig = match r {
+        Ok(rig) => rig,
+        Err(e) => return check_error(&e),
+    };
+    let mut k = Kinematics::new(&rig);
+    for q in [rig.zero_pose(), rig.mid_pose()] {
+        k.update(&rig, &q).unwrap_or_else(|e| panic!("a rig refuses its own pose {q:?}: {e}"));
+        for f in k.frames() {
+            assert!(f.to_homogeneous().iter().all(|x| x.is_finite()), "FK not finite at {q:?}: {f}");
+        }
+    }
+}
+
+/// Quoted input is cut (48 characters at most per quote), so messages stay short.
+fn check_error(e: &UrdfError) {
+    let msg = e.to_string();
+    assert!(msg.len() < 1024, "a {}-byte message: {}", msg.len(), &msg[..1024]);
+}
+
 fn exercise(xml: &str) {
     for options in [LoadOptions::default(), LoadOptions { floating_as_fixed: true, ..Default::default() }] {
-        if let Ok(urdf) = parse_str(xml, &options) {
-            let _ = urdf.whole_tree();
-            let root = urdf.root_link().to_owned();
-            let leaves: Vec<String> = urdf.leaf_links().map(str::to_owned).collect();
-            for leaf in &leaves {
-                let _ = urdf.chain(&root, leaf);
+        match parse_str(xml, &options) {
+            Ok(urdf) => {
+                check_rig(urdf.whole_tree());
+                let root = urdf.root_link().to_owned();
+                let leaves: Vec<String> = urdf.leaf_links().map(str::to_owned).collect();
+                for leaf in &leaves {
+                    check_rig(urdf.chain(&root, leaf));
+                }
+                let tips: Vec<&str> = leaves.iter().map(String::as_str).collect();
+                check_rig(urdf.chains(&root, &tips));
             }
-            let tips: Vec<&str> = leaves.iter().map(String::as_str).collect();
-            let _ = urdf.chains(&root, &tips);
+            Err(e) => check_error(&e),
         }
     }
 }
@@ -39,6 +65,18 @@ fn urdfish() -> impl Strategy<Value = String> {
         Just("<child link=\"a\"/>".to_string()),
         Just("<origin xyz=\"0 0 1\" rpy=\"0 1e308 -0\"/>".to_string()),
         Just("<axis xyz=\"0 0 0\"/>".to_string()),
+        // Huge and extreme numbers, deep nesting (the cap is 64), a long token (issue 12).
+        Just("<origin xyz=\"1e308 -1e100 1e100\" rpy=\"1e300 -1e308 1.7976931348623157e308\"/>".to_string()),
+        Just("<origin xyz=\"1e100 1e100 -1e100\"/>".to_string()),
+        Just("<axis xyz=\"0 1e200 1e200\"/>".to_string()),
+        Just("<axis xyz=\"1e-300 0 0\"/>".to_string()),
+        Just("<limit lower=\"-1e308\" upper=\"1e308\" effort=\"1\" velocity=\"1\"/>".to_string()),
+        Just("<limit lower=\"-1e100\" upper=\"1e100\" effort=\"1\" velocity=\"1\"/>".to_string()),
+        Just("<joint name=\"p\" type=\"prismatic\">".to_string()),
+        Just("<mimic joint=\"p\" multiplier=\"1e308\" offset=\"-1e308\"/>".to_string()),
+        Just("<x>".repeat(70)),
+        Just("</x>".repeat(70)),
+        Just("n".repeat(3000)),
         Just("<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>".to_string()),
         Just("<mimic joint=\"j\" multiplier=\"-1\"/>".to_string()),
         Just("<mimic joint=\"k\"/>".to_string()),
