@@ -28,7 +28,7 @@ pub const MAX_DOF: usize = 2000;
 pub fn norm(v: &[f64]) -> f64 {
     let plain = v.iter().map(|x| x * x).sum::<f64>().sqrt();
     // Below 1e-140 the squares may have lost digits to underflow.
-    if plain.is_finite() && (plain >= 1e-140 || v.iter().all(|x| *x == 0.0)) {
+    if plain_is_safe(plain) || v.iter().all(|x| *x == 0.0) {
         return plain;
     }
     let m = v.iter().fold(0.0f64, |m, x| if x.is_nan() || m.is_nan() { f64::NAN } else { m.max(x.abs()) });
@@ -44,23 +44,36 @@ pub fn norm3(v: &Vector3<f64>) -> f64 {
     norm(v.as_slice())
 }
 
-/// `v / ‖v‖`, computed without overflow; `None` for a zero, NaN or infinite vector.
+/// Whether `‖v‖` computed plainly is exact to rounding: finite and not near underflow.
+fn plain_is_safe(n: f64) -> bool {
+    n.is_finite() && n >= 1e-140
+}
+
+/// `v / ‖v‖`, computed without overflow; `None` for a zero, NaN or infinite vector. Where the
+/// plain formula is safe its result is returned bit for bit (as nalgebra's `Unit::new_normalize`).
 pub fn normalize3(v: &Vector3<f64>) -> Option<Unit<Vector3<f64>>> {
     let m = v.amax();
     if !(m.is_finite() && m > 0.0) || v.iter().any(|x| x.is_nan()) {
         return None;
+    }
+    if plain_is_safe(v.norm()) {
+        return Some(Unit::new_normalize(*v));
     }
     let s = v / m; // largest entry ±1: its norm is in [1, √3]
     Some(Unit::new_normalize(s))
 }
 
 /// The unit quaternion of `q`, normalised without overflow (`(1e160, 0, 0, 0)` is the
-/// identity); `None` for a zero, NaN or infinite quaternion.
+/// identity); `None` for a zero, NaN or infinite quaternion. Where the plain formula is safe its
+/// result is nalgebra's `UnitQuaternion::from_quaternion`, bit for bit.
 pub fn normalize_quaternion(q: &Quaternion<f64>) -> Option<UnitQuaternion<f64>> {
     let c = q.coords;
     let m = c.amax();
     if !(m.is_finite() && m > 0.0) || c.iter().any(|x| x.is_nan()) {
         return None;
+    }
+    if plain_is_safe(c.norm()) {
+        return Some(UnitQuaternion::from_quaternion(*q));
     }
     Some(UnitQuaternion::from_quaternion(Quaternion::from(c / m)))
 }
@@ -99,6 +112,14 @@ mod tests {
         let q = normalize_quaternion(&Quaternion::new(1e160, 0.0, 0.0, 0.0)).expect("the identity");
         assert!((q.coords - UnitQuaternion::identity().coords).amax() < 1e-15);
         assert!(normalize_quaternion(&Quaternion::new(0.0, 0.0, 0.0, 0.0)).is_none());
+        // Ordinary input: nalgebra's own result, bit for bit (results must not move by an ulp).
+        let q = Quaternion::new(0.3, -0.1, 0.7, 0.2);
+        assert_eq!(normalize_quaternion(&q).unwrap(), UnitQuaternion::from_quaternion(q));
+        let v = Vector3::new(0.3, -0.1, 0.7);
+        assert_eq!(normalize3(&v).unwrap(), Unit::new_normalize(v));
+        // Tiny input, below the plain formula's safe range, is scaled too.
+        let tiny = normalize3(&Vector3::new(3e-200, 4e-200, 0.0)).unwrap();
+        assert!((tiny.into_inner() - Vector3::new(0.6, 0.8, 0.0)).amax() < 1e-15);
     }
 
     #[test]
