@@ -411,9 +411,13 @@ fn streamed_rows_stay_in_step_with_their_initial_guesses() {
 fn huge_revolute_limits_keep_every_row() {
     let d = dir();
     let text = std::fs::read_to_string(urdf_data("panda.urdf")).unwrap();
-    let mut huge = String::new();
+    // Revolute joints only: a prismatic limit is a length, refused beyond ±1e100.
+    let (mut huge, mut revolute) = (String::new(), false);
     for line in text.lines() {
-        if line.contains("<limit") && line.contains("lower=") {
+        if line.contains("<joint") {
+            revolute = line.contains("type=\"revolute\"");
+        }
+        if revolute && line.contains("<limit") && line.contains("lower=") {
             let mut l = line.to_owned();
             for (key, v) in [("lower=\"", "-1e308"), ("upper=\"", "1e308")] {
                 let a = l.find(key).unwrap() + key.len();
@@ -458,5 +462,34 @@ fn huge_revolute_limits_keep_every_row() {
         let solved = csv.column("success").iter().filter(|v| **v == 1.0).count();
         // As many as with the real limits (40/40 from these seeded starts, 2026-12-17).
         assert_eq!(solved, 40, "{solved}/40 solved with ±1e308 limits");
+    }
+}
+
+/// `--base` equal to `--tip`, or a chain of only fixed joints, gave exit 0 with 0-DOF rows;
+/// now it is refused: "no movable joint between base and tip".
+#[test]
+fn a_chain_without_a_movable_joint_is_refused() {
+    let d = dir();
+    let t = d.path().join("t.csv");
+    std::fs::write(&t, TARGETS).unwrap();
+    let urdf = s(&urdf_data("panda.urdf"));
+    for (base, tip) in [("panda_link3", "panda_link3"), ("panda_link7", "panda_link8")] {
+        usage_fails(
+            &[
+                "solve",
+                "--urdf",
+                &urdf,
+                "--base",
+                base,
+                "--tip",
+                tip,
+                "--targets",
+                &s(&t),
+                "--out",
+                &s(&d.path().join("o.csv")),
+            ]
+            .map(String::from),
+            &["no movable joint", base, tip],
+        );
     }
 }
