@@ -493,3 +493,181 @@ fn solvers_that_never_abandon_use_every_restart() {
         assert_eq!(r.restarts, restarts, "{}", r.brief());
     }
 }
+
+/// The NAO-like humanoid URDF (crates/kinetik-urdf/tests/data/nao_like.urdf): torso root, fixed
+/// gripper and sole frames, off-chain gripper joints with finger mimics, RHipYawPitch mimicking
+/// LHipYawPitch.
+const NAO_TIPS: [&str; 4] = ["l_gripper", "r_gripper", "l_sole", "r_sole"];
+
+fn nao() -> Rig {
+    let path = format!("{}/../crates/kinetik-urdf/tests/data/nao_like.urdf", env!("CARGO_MANIFEST_DIR"));
+    let urdf = kinetik::urdf::load_file(path, &Default::default()).unwrap();
+    urdf.chains("torso", &NAO_TIPS).unwrap()
+}
+
+/// The four tool frames of the NAO from the published offsets (Kofinas 2012, in metres) and the
+/// joint axes, multiplied out here as plain rotations and translations: nothing from the URDF
+/// or kinetik's kinematics. θ is in `kinetik joints` order: left arm (5), right arm (5), left leg
+/// (6), right leg without its yaw (5); RHipYawPitch = LHipYawPitch.
+fn nao_fk(q: &[f64]) -> [Isometry3<f64>; 4] {
+    use kinetik::nalgebra::{Translation3, UnitQuaternion, Vector3};
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    let chain = |links: &[([f64; 3], [f64; 3], f64)], tool: [f64; 3]| {
+        let mut x = Isometry3::identity();
+        for (xyz, axis, angle) in links {
+            x *= Translation3::new(xyz[0], xyz[1], xyz[2]);
+            x *= UnitQuaternion::from_scaled_axis(Vector3::from(*axis) * *angle);
+        }
+        x * Translation3::new(tool[0], tool[1], tool[2])
+    };
+    let arm = |s: f64, q: &[f64]| {
+        chain(
+            &[
+                ([0.0, s * 0.098, 0.100], [0.0, 1.0, 0.0], q[0]),
+                ([0.0; 3], [0.0, 0.0, 1.0], q[1]),
+                ([0.105, s * 0.015, 0.0], [1.0, 0.0, 0.0], q[2]),
+                ([0.0; 3], [0.0, 0.0, 1.0], q[3]),
+                ([0.05595, 0.0, 0.0], [1.0, 0.0, 0.0], q[4]),
+            ],
+            [0.05775, 0.0, -0.01231],
+        )
+    };
+    let leg = |s: f64, yaw: f64, q: &[f64]| {
+        chain(
+            &[
+                ([0.0, s * 0.050, -0.085], [0.0, h, -s * h], yaw),
+                ([0.0; 3], [1.0, 0.0, 0.0], q[0]),
+                ([0.0; 3], [0.0, 1.0, 0.0], q[1]),
+                ([0.0, 0.0, -0.100], [0.0, 1.0, 0.0], q[2]),
+                ([0.0, 0.0, -0.1029], [0.0, 1.0, 0.0], q[3]),
+                ([0.0; 3], [1.0, 0.0, 0.0], q[4]),
+            ],
+            [0.0, 0.0, -0.04519],
+        )
+    };
+    [arm(1.0, &q[0..5]), arm(-1.0, &q[5..10]), leg(1.0, q[10], &q[11..16]), leg(-1.0, q[10], &q[16..21])]
+}
+
+fn nao_problem(rig: &Rig, q: &[f64]) -> Problem {
+    let mut p = Problem::new(rig.clone());
+    for (tip, x) in NAO_TIPS.iter().zip(nao_fk(q)) {
+        p.add_goal(Goal::pose(rig.link_id(tip).unwrap(), x)).unwrap();
+    }
+    p
+}
+
+/// Whether θ meets all four NAO goals by the independent FK.
+fn nao_met(q: &[f64], targets: &[Isometry3<f64>; 4]) -> bool {
+    nao_fk(q).iter().zip(targets).all(|(x, t)| {
+        (x.translation.vector - t.translation.vector).norm() <= POS_TOL && x.rotation.angle_to(&t.rotation) <= ROT_TOL
+    })
+}
+
+#[test]
+fn the_nao_like_urdf_is_its_published_geometry() {
+    let rig = nao();
+    assert_eq!(rig.dof(), 21);
+    let b = Problem::new(rig.clone()).bounds().clone();
+    let mut rng = SplitMix64::new(21);
+    let mut q = vec![0.0; rig.dof()];
+    for _ in 0..50 {
+        sample_within(&b, &mut rng, &mut q);
+        for (tip, x) in NAO_TIPS.iter().zip(nao_fk(&q)) {
+            let k = link_pose(&rig, rig.link_id(tip).unwrap(), &q).unwrap();
+            assert!((k.translation.vector - x.translation.vector).norm() < 1e-12, "{tip}");
+            assert!(k.rotation.angle_to(&x.rotation) < 1e-7, "{tip}");
+        }
+    }
+}
+
+/// Issue 11's URDF humanoid target: ≥ 99 % of cold solves with 4 pose goals from the zero pose,
+/// where both elbows sit on their limits (straight) and both knees are straight. Measured with the
+/// defaults: LM 300 of 300 here (1000 of 1000 through `kinetik solve`, Gauss-Newton 999), checked
+/// by the independent FK; the floor is 99 %.
+#[test]
+fn defaults_solve_the_nao_like_urdf_cold_from_straight_limbs() {
+    let rig = nao();
+    let zero = rig.zero_pose();
+    assert!(zero[3] == -0.0349 && zero[8] == 0.0349, "the elbows start on their limits: {zero:?}");
+    let b = Problem::new(rig.clone()).bounds().clone();
+    let mut rng = SplitMix64::new(22);
+    let mut q = vec![0.0; rig.dof()];
+    let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+    let (mut ok, trials) = (0, 300);
+    for _ in 0..trials {
+        sample_within(&b, &mut rng, &mut q);
+        let p = nao_problem(&rig, &q);
+        let r = s.solve(&p, &zero).unwrap();
+        let met = nao_met(&r.q, &nao_fk(&q)) && p.bounds().contains(&r.q, 0.0);
+        assert!(met || !r.goals_met(POS_TOL, ROT_TOL), "a false success: {}", r.brief());
+        ok += usize::from(met);
+    }
+    assert!(ok >= 297, "{ok}/{trials}");
+}
+
+/// A smooth joint path over `laps` laps of `frames` frames, 0.3 of each half-range about the
+/// middle of the limits, and its largest per-frame joint step.
+fn laps_path(rig: &Rig, seed: u64, frames: usize, laps: usize) -> (Vec<Vec<f64>>, f64) {
+    let b = Problem::new(rig.clone()).bounds().clone();
+    let mut rng = SplitMix64::new(seed);
+    let phase: Vec<f64> = (0..rig.dof()).map(|_| rng.uniform(0.0, std::f64::consts::TAU)).collect();
+    let path: Vec<Vec<f64>> = (0..frames * laps)
+        .map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / frames as f64;
+            (0..rig.dof())
+                .map(|i| {
+                    let (l, u) = kinetik::sampling::sampling_range(&b, i);
+                    0.5 * (l + u) + 0.3 * 0.5 * (u - l) * (t + phase[i]).sin()
+                })
+                .collect()
+        })
+        .collect();
+    let step = path.windows(2).flat_map(|w| w[0].iter().zip(&w[1]).map(|(a, c)| (a - c).abs())).fold(0.0, f64::max);
+    (path, step)
+}
+
+/// Long tracks (issue 11, item 3): the facade's tracking defaults (`SolverKind::tracker`: Near
+/// restarts, eq. 23, and the pull towards the middle of the limits) on five laps of a smooth
+/// humanoid path, cold from the zero pose. Every frame meets its goals, and after the first
+/// frame's posture has settled (30 frames) no frame moves a joint by more than three times the
+/// path's largest step. Without the pull (eq. 23 alone) a joint drifts onto a limit in the
+/// first lap and the track jumps 0.63 rad (38× the step; measured 2026-12-17).
+#[test]
+fn long_humanoid_tracks_do_not_drift_into_a_jump() {
+    let rig = rigs::humanoid();
+    let (path, step) = laps_path(&rig, 5, 240, 5);
+    let mut tracker = SolverKind::Lm.tracker(humanoid_problem(&rig, &path[0]), &rig.zero_pose()).unwrap();
+    let mut prev = rig.zero_pose();
+    for (k, q) in path.iter().enumerate() {
+        for (g, tip) in HUMANOID_TIPS.iter().enumerate() {
+            let link = rig.link_id(tip).unwrap();
+            tracker.set_target(kinetik::GoalId::from_index(g), link_pose(&rig, link, q).unwrap()).unwrap();
+        }
+        let r = tracker.step().unwrap();
+        assert!(r.goals_met(POS_TOL, ROT_TOL), "frame {k}: {}", r.brief());
+        let dq = r.q.iter().zip(&prev).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        assert!(k < 30 || dq <= 3.0 * step, "frame {k}: a joint moved {dq:.3} rad; the path's step is {step:.4}");
+        prev.clone_from(&r.q);
+    }
+}
+
+/// The NAO-like URDF tracking five laps warm from the path's first pose: every frame met (by the
+/// independent FK), no frame above three times the path's step.
+#[test]
+fn the_nao_like_urdf_tracks_long_paths_without_jumps() {
+    let rig = nao();
+    let (path, step) = laps_path(&rig, 23, 240, 5);
+    let mut tracker = SolverKind::Lm.tracker(nao_problem(&rig, &path[0]), &path[0]).unwrap();
+    let mut prev = path[0].clone();
+    for (k, q) in path.iter().enumerate().skip(1) {
+        let targets = nao_fk(q);
+        for (g, t) in targets.iter().enumerate() {
+            tracker.set_target(kinetik::GoalId::from_index(g), *t).unwrap();
+        }
+        let r = tracker.step().unwrap();
+        assert!(nao_met(&r.q, &targets), "frame {k}: {}", r.brief());
+        let dq = r.q.iter().zip(&prev).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        assert!(dq <= 3.0 * step, "frame {k}: a joint moved {dq:.3} rad; the path's step is {step:.4}");
+        prev.clone_from(&r.q);
+    }
+}

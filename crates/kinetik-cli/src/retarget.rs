@@ -29,7 +29,7 @@ use std::io::Write;
 use crate::output::{Input, Output};
 
 /// The Tracker's frame-to-frame smoothing ε (eq. 23).
-const SMOOTHING: f64 = 1e-6;
+const SMOOTHING: f64 = kinetik::TRACKING_SMOOTHING;
 /// The follow weight of position channels (the root's path).
 const POSITION_FOLLOW: f64 = 1.0;
 

@@ -237,10 +237,9 @@ fn prior(a: &SolveArgs, dof: usize) -> Result<Option<Prior>, CliError> {
     }))
 }
 
-/// ε of the tracking regulariser (eq. 23) with `--init previous`: the tracker's documented
-/// choice (docs/design.md, "Tracking"), small enough that the regularised minimum lies within
-/// the goal tolerance.
-const TRACKING_SMOOTHING: f64 = 1e-6;
+// Tracking (`--init previous`) uses the library's tracking defaults: eq. 23 with
+// TRACKING_SMOOTHING and the pull TRACKING_REST_PULL towards the middle of the limits.
+use kinetik::{TRACKING_REST_PULL, TRACKING_SMOOTHING};
 
 /// `kinetik solve`: streamed, [`CHUNK_ROWS`] targets at a time (read, solved on the threads,
 /// written in order), so that memory does not grow with the number of rows; the output file
@@ -315,7 +314,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         GoalArg::Position => Goal::position(tip, Point3::from(t.translation.vector)),
     };
     // Each thread's own problem, solver and report (built once per thread and chunk).
-    let make_state = || -> Result<State, CliError> {
+    let make_state_with = |config: &SolverConfig| -> Result<State, CliError> {
         let mut p = Problem::new(rig.clone());
         let mut ids = Vec::with_capacity(tips.len());
         for (tip, w) in tips.iter().zip(&goal_weights) {
@@ -333,12 +332,14 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         // Tracking: eq. 23's ε‖θ − θ_old‖², θ_old the previous row's solution, so that a
         // redundant rig does not drift through its null space from frame to frame.
         let smooth = if tracking {
+            p.add_term(Regularization::toward(rig.mid_pose(), TRACKING_REST_PULL))?;
             Some(p.add_term(Regularization::toward(rig.zero_pose(), TRACKING_SMOOTHING))?)
         } else {
             None
         };
-        Ok((p, ids, smooth, kind.build(&config)?, SolveReport::default()))
+        Ok((p, ids, smooth, kind.build(config)?, SolveReport::default()))
     };
+    let make_state = || make_state_with(&config);
     make_state()?; // configuration errors surface before any work
     let n = rig.dof();
     let multi = loaded.tips.len() > 1;
@@ -395,6 +396,16 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     };
     let (mut times, mut solved, mut index) = (Vec::new(), 0usize, 0usize);
     let mut st = make_state();
+    // A track's first row is solved cold, and is where a jump is expected anyway: it runs past
+    // the goal tolerance until the whole cost settles, so that the rest pull and eq. 23 do not
+    // move the posture over the next frames instead (docs/benchmarks.md, "Tracking").
+    let mut first = tracking.then(|| {
+        let mut c = config.clone();
+        if let Some(o) = c.options.as_mut() {
+            o.goal_tolerance = None;
+        }
+        make_state_with(&c)
+    });
     loop {
         let table = stream.next_table(CHUNK_ROWS)?;
         if table.len() == 0 {
@@ -409,7 +420,12 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
             Init::Previous(q) => {
                 let mut rows = Vec::with_capacity(targets.len());
                 for t in &targets {
-                    let mut r = solve_row(&mut st, t, q)?;
+                    let state = match first.as_mut() {
+                        Some(f) => f,
+                        None => &mut st,
+                    };
+                    let mut r = solve_row(state, t, q)?;
+                    first = None;
                     r.max_dq = Some(max_or_nan(r.q.iter().zip(q.iter()).map(|(a, b)| (a - b).abs())));
                     q.clone_from(&r.q);
                     rows.push(r);

@@ -66,7 +66,7 @@ pub use terms::{
     Constraint, ConstraintPenalty, EvalContext, GaussianPrior, Goal, GoalError, GoalKind, JointLimitPenalty,
     OneSidedPenalty, PosePrior, Regularization, Side, Term,
 };
-pub use tracker::Tracker;
+pub use tracker::{TRACKING_REST_PULL, TRACKING_SMOOTHING, Tracker};
 
 /// Re-export of the nalgebra version kinetik is built on, so users need not pin it themselves.
 pub use nalgebra;

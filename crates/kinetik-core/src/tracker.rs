@@ -17,6 +17,19 @@ use crate::report::SolveReport;
 use crate::solver::Solver;
 use crate::terms::Regularization;
 
+/// ε of eq. 23's `ε‖θ − θ_old‖²` in kinetik's tracking defaults (the facade's
+/// `SolverKind::tracker`, `kinetik solve --init previous`): small enough that the regularised
+/// minimum lies within the goal tolerance.
+pub const TRACKING_SMOOTHING: f64 = 1e-6;
+
+/// Weight of the pull `w‖θ − θ_mid‖²` towards the middle of the limits in kinetik's tracking
+/// defaults ([`Tracker::with_rest_pose`]): it keeps a redundant rig tracked over many frames
+/// from drifting onto a limit, where the warm solve fails and the nearest restart that works is
+/// on another branch. Chosen by measurement on long humanoid, NAO and Panda tracks
+/// (docs/benchmarks.md, "Tracking never jumps"); the goal-priority stage keeps it from costing
+/// a goal its tolerance.
+pub const TRACKING_REST_PULL: f64 = 4e-8;
+
 /// Frame-to-frame solving: see the [module docs](crate::tracker).
 #[derive(Debug)]
 pub struct Tracker<S> {
@@ -41,6 +54,14 @@ impl<S: Solver> Tracker<S> {
             None
         };
         Ok(Tracker { problem, solver, smoothing, q, report: SolveReport::default() })
+    }
+
+    /// Adds a pull `weight‖θ − rest‖²` towards a rest pose (the notes' pose prior, e.g. the
+    /// rig's [`mid_pose`](crate::Rig::mid_pose) with [`TRACKING_REST_PULL`]), so that long
+    /// tracks of a redundant rig stay away from the limits.
+    pub fn with_rest_pose(mut self, rest: &[f64], weight: f64) -> Result<Self> {
+        self.problem.add_term(Regularization::toward(rest.to_vec(), weight))?;
+        Ok(self)
     }
 
     /// Moves a goal's target for the next frame.

@@ -171,6 +171,16 @@ impl SolverKind {
         }
     }
 
+    /// A [`Tracker`] with kinetik's tracking defaults: restarts near the last frame's solution
+    /// first ([`RestartOrder::Near`]), eq. 23 with ε = [`TRACKING_SMOOTHING`], and a pull of
+    /// [`TRACKING_REST_PULL`] towards the middle of the limits, from the pose `q0`.
+    pub fn tracker(self, problem: Problem, q0: &[f64]) -> Result<Tracker<Box<dyn Solver + Send>>, Error> {
+        let restarts = RestartOptions { order: RestartOrder::Near, ..RestartOptions::default() };
+        let solver = self.build(&SolverConfig { options: None, restarts })?;
+        let mid = problem.rig().mid_pose();
+        Ok(Tracker::new(problem, solver, q0, TRACKING_SMOOTHING)?.with_rest_pose(&mid, TRACKING_REST_PULL)?)
+    }
+
     /// A solver of this kind with `config`, or [`Error::NotCompiled`]. With restarts (the
     /// default, [`RestartOptions::default`]), every kind is wrapped in [`Restarting`], the one
     /// restart path; `config.options = None` gives [`options_for`](Self::options_for).
