@@ -1,6 +1,8 @@
 //! Shared set-up for kinetik's criterion benchmarks (the benches live in `benches/benches/`):
 //! the built-in arms with one pose goal each and seeded reachable targets, so every bench and
-//! the `kinetik compare` harness time the same problems.
+//! the `kinetik compare` harness time the same problems; and the same arms loaded from URDF
+//! files written the way real descriptions are (fixed flange and tool frames), with the NAO-like
+//! humanoid's four pose goals.
 
 use kinetik_core::nalgebra::Isometry3;
 use kinetik_core::sampling::reachable_targets;
@@ -32,4 +34,42 @@ pub fn arm_cases(count: usize) -> Vec<ArmCase> {
             ArmCase { name, problem, goal, targets, q0: rig.zero_pose() }
         })
         .collect()
+}
+
+/// The URDF test files (`crates/kinetik-urdf/tests/data`), by name.
+pub fn urdf_file(name: &str) -> String {
+    format!("{}/../crates/kinetik-urdf/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The Panda, UR5 and xArm7-like URDFs, base to tool frame, with `count` pose targets each (seed
+/// 2026): the descriptions issue 14's speed targets are stated on.
+pub fn urdf_arm_cases(count: usize) -> Vec<ArmCase> {
+    [
+        ("panda-urdf", "panda.urdf", "panda_link0", "panda_hand_tcp"),
+        ("ur5-urdf", "ur5.urdf", "base_link", "tool0"),
+        ("xarm7-urdf", "xarm7_like.urdf", "link_base", "link_tcp"),
+    ]
+    .into_iter()
+    .map(|(name, file, base, tip)| {
+        let urdf = kinetik::urdf::load_file(urdf_file(file), &Default::default()).expect("a test URDF");
+        let rig = urdf.chain(base, tip).expect("its chain");
+        let link = rig.link_id(tip).expect("the tip");
+        let mut problem = Problem::new(rig.clone());
+        let goal = problem.add_goal(Goal::pose(link, Isometry3::identity())).expect("valid goal");
+        let targets = reachable_targets(&rig, problem.bounds(), link, count, 2026);
+        ArmCase { name, problem, goal, targets, q0: rig.zero_pose() }
+    })
+    .collect()
+}
+
+/// The NAO-like humanoid URDF with pose goals on both grippers and both soles.
+pub fn nao_problem() -> Problem {
+    let urdf = kinetik::urdf::load_file(urdf_file("nao_like.urdf"), &Default::default()).expect("the NAO URDF");
+    let tips = ["l_gripper", "r_gripper", "l_sole", "r_sole"];
+    let rig = urdf.chains("torso", &tips).expect("its chains");
+    let mut p = Problem::new(rig.clone());
+    for t in tips {
+        p.add_goal(Goal::pose(rig.link_id(t).expect("a tip"), Isometry3::identity())).expect("valid goal");
+    }
+    p
 }
