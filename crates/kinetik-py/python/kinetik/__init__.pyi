@@ -1,0 +1,90 @@
+"""Type stubs for kinetik (the Rust extension module kinetik._kinetik)."""
+
+from os import PathLike
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+__version__: str
+
+class Error(ValueError):
+    """Bad input: the message names the file and line, the argument, or the row and column."""
+
+class Solution:
+    """The result of ``Robot.solve``: arrays of length m (``q`` is m x dof)."""
+
+    q: npt.NDArray[np.float64]
+    """The solutions, one row per target (m x dof)."""
+    success: npt.NDArray[np.bool_]
+    """Whether every goal met the tolerances within the limits."""
+    pos_err: npt.NDArray[np.float64]
+    """The largest position error over the row's goals (m)."""
+    rot_err: npt.NDArray[np.float64]
+    """The largest rotation error over the row's goals (rad; 0 for position goals)."""
+    iterations: npt.NDArray[np.int64]
+    """Iterations over all attempts."""
+    solve_ns: npt.NDArray[np.int64]
+    """Wall time of each row's solve, in nanoseconds."""
+
+class RobotTracker:
+    """Frame-by-frame IK (eq. 23), warm-started from the last solution."""
+
+    q: npt.NDArray[np.float64]
+    """The last solution (or the start)."""
+    solve_ns: int
+    """Wall time of the last step's solve in nanoseconds, without the Python call around it."""
+    def step(self, target: ArrayLike) -> Tuple[npt.NDArray[np.float64], bool]:
+        """Solve the next frame: ``target`` has 7 values per tip (x, y, z, qw, qx, qy, qz), or 3
+        for position goals. Returns ``(q, ok)``."""
+
+class Robot:
+    """A rig and its end-effector links (tips)."""
+
+    dof: int
+    """Number of joint parameters (the length of q)."""
+    joint_names: list[str]
+    """The joints behind q's entries, in order."""
+    tips: list[str]
+    """The tip links, in the order of fk's and solve's columns."""
+    limits: npt.NDArray[np.float64]
+    """Joint limits, dof x 2 (lower, upper; +-inf where unlimited)."""
+    @staticmethod
+    def from_urdf(path: Union[str, PathLike[str]], tips: Sequence[str], base: Optional[str] = None) -> "Robot":
+        """A robot from a URDF file: the chains from ``base`` (default: the root link) to the tips."""
+    @staticmethod
+    def from_urdf_string(text: str, tips: Sequence[str], base: Optional[str] = None) -> "Robot":
+        """A robot from URDF text."""
+    @staticmethod
+    def builtin(name: str, tips: Optional[Sequence[str]] = None) -> "Robot":
+        """A built-in rig: ``two-limb``, ``panda``, ``ur5``, ``humanoid`` or ``chain-N``."""
+    def fk(self, q: ArrayLike) -> npt.NDArray[np.float64]:
+        """Tip poses (m, 7 x tips) for q of shape (dof,) or (m, dof)."""
+    def solve(
+        self,
+        targets: ArrayLike,
+        goal: str = "pose",
+        init: Union[str, ArrayLike, None] = None,
+        threads: int = 1,
+        seed: Optional[int] = None,
+        restarts: Optional[int] = None,
+        pos_tol: float = 1e-4,
+        rot_tol: float = 1e-3,
+        solver: str = "lm",
+        max_iters: int = 100,
+        time_budget_ms: Optional[float] = None,
+    ) -> Solution:
+        """Batch IK as ``kinetik solve`` does it. ``targets``: (m, 7 x tips) for pose goals or
+        (m, 3 x tips) for ``goal="position"``. ``init``: "zero" (default), "mid", "previous" or an
+        array (dof,) or (m, dof)."""
+    def tracker(
+        self, q0: ArrayLike, goal: str = "pose", solver: str = "lm", pos_tol: float = 1e-4, rot_tol: float = 1e-3
+    ) -> RobotTracker:
+        """A frame-by-frame tracker from the pose ``q0``."""
+
+def builtin_rigs() -> list[str]:
+    """The built-in rig names."""
+
+def solvers() -> list[str]:
+    """The solver names ``solve(solver=...)`` takes."""
