@@ -671,3 +671,30 @@ fn the_nao_like_urdf_tracks_long_paths_without_jumps() {
         prev.clone_from(&r.q);
     }
 }
+
+/// Regression (found by an adversarial pass): a Gaussian prior fitted to three poses, two of them
+/// equal, is nearly singular (ridge 1e-6), so at weight 1e-3 it pins five directions of θ with a
+/// stiffness of about 1e3. Every attempt's first stage ended at the same compromise, and the
+/// goal-priority stage from there fell into a local minimum of the goals 5.3 mm off, so restarts
+/// could not help: 0 % on a target the same solver meets without the prior. The goal stage now
+/// also runs the goals alone from the attempt's own start. Target: the Panda's FK at the zero
+/// pose (x 0.088, z 0.926, flange down), reachable within the limits (solved without the prior).
+#[test]
+fn a_near_singular_gaussian_prior_does_not_cost_a_reachable_goal() {
+    use kinetik::nalgebra::{Quaternion, Translation3, UnitQuaternion};
+    let rig = rigs::panda();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let t = Isometry3::from_parts(
+        Translation3::new(0.088, 0.0, 0.926),
+        UnitQuaternion::from_quaternion(Quaternion::new(0.0, 1.0, 0.0, 0.0)),
+    );
+    let mut p = Problem::new(rig.clone());
+    p.add_goal(Goal::pose(tip, t)).unwrap();
+    let poses =
+        vec![vec![0., 0., 0., -1., 0., 1., 0.], vec![0., 0., 0., -1., 0., 1., 0.], vec![0., 0., 0., -0.1, 0., 0., 0.]];
+    p.add_term(kinetik::GaussianPrior::from_samples(&poses, 1e-3, 1e-6).unwrap()).unwrap();
+    let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+    let r = s.solve(&p, &rig.zero_pose()).unwrap();
+    let (dp, dr) = errors(&panda_fk(&r.q), &t);
+    assert!(dp <= POS_TOL && dr <= ROT_TOL, "{dp:.3e} m, {dr:.3e} rad: {}", r.brief());
+}

@@ -1,7 +1,7 @@
 //! `kinetik compare`: every compiled-in solver on the same seeded, reachable targets of the
 //! built-in rigs (or one URDF chain); a table of success and timing, and convergence plots.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -13,6 +13,9 @@ use kinetik::{
 };
 use plotters::prelude::*;
 
+use std::io::Write;
+
+use crate::output::{self, Input};
 use crate::{CliError, CompareArgs, source};
 
 /// Median, 95th percentile and mean of a sample.
@@ -124,10 +127,13 @@ struct Outcome {
 /// Targets whose histories go into the convergence plot.
 const PLOT_TARGETS: usize = 50;
 
+/// The most targets per rig `compare` takes (its tables hold every solve's time).
+const MAX_TARGETS: usize = 1_000_000;
+
 /// `kinetik compare`.
 pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
-    if args.targets == 0 {
-        return Err(CliError::input("--targets must be ≥ 1"));
+    if args.targets == 0 || args.targets > MAX_TARGETS {
+        return Err(CliError::input(format!("--targets must be between 1 and {MAX_TARGETS}, got {}", args.targets)));
     }
     let kinds: Vec<SolverKind> = if args.solvers.is_empty() {
         SolverKind::available().collect()
@@ -140,6 +146,15 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
         }
     }
     let cases = cases(args)?;
+    // The outputs, checked before the work: the folder, and no plot file that is an input.
+    std::fs::create_dir_all(&args.plot)
+        .map_err(|e| CliError::input(format!("{}: cannot create the plot folder: {e}", args.plot.display())))?;
+    let inputs: Vec<Input<'_>> = args.urdf.iter().map(|p| Input { flag: "--urdf", path: p }).collect();
+    for case in &cases {
+        for ext in ["svg", "png"] {
+            output::check("--plot", &args.plot.join(format!("{}.{ext}", case.name)), &inputs)?;
+        }
+    }
     let restarts = RestartOptions { max_restarts: args.restarts, ..Default::default() };
     let total = cases.len() * kinds.len() * (args.targets + args.targets.min(PLOT_TARGETS));
     let progress = Progress::new(total as u64);
@@ -152,17 +167,27 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
         all.push((case, outcomes));
     }
     progress.finish();
-    println!(
+    crate::say!(
         "{} targets per rig (seed {}), from the zero pose, library defaults, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits",
-        args.targets, args.seed, args.restarts
+        args.targets,
+        args.seed,
+        args.restarts
     );
-    println!(
+    crate::say!(
         "{:<10} {:<20} {:<20} {:>9} {:>11} {:>11} {:>11} {:>10} {:>10}",
-        "rig", "goals", "solver", "success", "median µs", "p95 µs", "mean µs", "iters", "evals"
+        "rig",
+        "goals",
+        "solver",
+        "success",
+        "median µs",
+        "p95 µs",
+        "mean µs",
+        "iters",
+        "evals"
     );
     for (case, outcomes) in &all {
         for o in outcomes {
-            println!(
+            crate::say!(
                 "{:<10} {:<20} {:<20} {:>8.2}% {:>11.1} {:>11.1} {:>11.1} {:>10.1} {:>10.1}",
                 case.name,
                 case.describe(),
@@ -176,12 +201,10 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
             );
         }
     }
-    std::fs::create_dir_all(&args.plot)
-        .map_err(|e| CliError::input(format!("{}: cannot create the plot folder: {e}", args.plot.display())))?;
     for (case, outcomes) in &all {
-        plot(&args.plot, case, outcomes)?;
+        plot(&args.plot, case, outcomes, &inputs)?;
     }
-    println!("convergence plots: {}", args.plot.join("<rig>.{svg,png}").display());
+    crate::say!("convergence plots: {}", args.plot.join("<rig>.{svg,png}").display());
     Ok(())
 }
 
@@ -243,7 +266,7 @@ fn run_one(case: &Case, kind: SolverKind, restarts: &RestartOptions, progress: &
 /// Cost floor of the log-scale plot (a converged solve reaches 1e-30 and below).
 const PLOT_FLOOR: f64 = 1e-30;
 
-fn plot(dir: &Path, case: &Case, outcomes: &[Outcome]) -> Result<(), CliError> {
+fn plot(dir: &Path, case: &Case, outcomes: &[Outcome], inputs: &[Input<'_>]) -> Result<(), CliError> {
     register_font();
     let svg_path = dir.join(format!("{}.svg", case.name));
     let mut svg = String::new();
@@ -253,21 +276,29 @@ fn plot(dir: &Path, case: &Case, outcomes: &[Outcome]) -> Result<(), CliError> {
             .map_err(|e| CliError::input(format!("{}: cannot draw: {e}", svg_path.display())))?;
         root.present().map_err(|e| CliError::input(format!("{}: cannot draw: {e}", svg_path.display())))?;
     }
-    write_file_atomic(&svg_path, svg.as_bytes())?;
+    write_bytes(&svg_path, svg.as_bytes(), inputs)?;
+    // plotters encodes a PNG only into a file: a private temporary (removed on drop, and by the
+    // signal handler), whose bytes then go through `output` like every other output.
     let png_path = dir.join(format!("{}.png", case.name));
-    let tmp = tmp_sibling(&png_path);
-    let drawn = (|| -> Result<(), String> {
-        let root = BitMapBackend::new(&tmp, (900, 560)).into_drawing_area();
+    let fail = |e: &dyn std::fmt::Display| CliError::input(format!("{}: cannot write: {e}", png_path.display()));
+    let tmp = tempfile::Builder::new().prefix(".kinetik-").suffix(".png").tempfile_in(dir).map_err(|e| fail(&e))?;
+    output::register(tmp.path());
+    let drawn = (|| -> Result<Vec<u8>, String> {
+        let root = BitMapBackend::new(tmp.path(), (900, 560)).into_drawing_area();
         draw(&root, case, outcomes).map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())
+        root.present().map_err(|e| e.to_string())?;
+        drop(root);
+        std::fs::read(tmp.path()).map_err(|e| e.to_string())
     })();
-    match drawn.and_then(|()| std::fs::rename(&tmp, &png_path).map_err(|e| e.to_string())) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(CliError::input(format!("{}: cannot write: {e}", png_path.display())))
-        }
-    }
+    output::unregister(tmp.path());
+    write_bytes(&png_path, &drawn.map_err(|e| fail(&e))?, inputs)
+}
+
+/// Writes `bytes` to `path` through [`output::Output`]: atomic, never over an input, modes kept.
+fn write_bytes(path: &Path, bytes: &[u8], inputs: &[Input<'_>]) -> Result<(), CliError> {
+    let mut o = output::Output::open("--plot", path, inputs)?;
+    o.write_all(bytes).map_err(|e| CliError::input(format!("{}: cannot write: {e}", path.display())))?;
+    o.finish()
 }
 
 fn draw<DB: DrawingBackend>(
@@ -319,21 +350,6 @@ fn register_font() {
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
     });
-}
-
-fn tmp_sibling(path: &Path) -> PathBuf {
-    let name = path.file_name().map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let ext = path.extension().map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
-    path.with_file_name(format!(".{name}.{}.tmp{ext}", std::process::id()))
-}
-
-fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let tmp = tmp_sibling(path);
-    let res = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    res.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        CliError::input(format!("{}: cannot write: {e}", path.display()))
-    })
 }
 
 /// A progress bar that stays hidden for the first second, so short runs print nothing extra.

@@ -67,8 +67,9 @@ impl<R: Read> Read for Capped<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
         let n = self.inner.read(buf)?;
         for &b in &buf[..n] {
-            if b == b'\n' {
-                self.line += 1;
+            if b == b'\n' || b == b'\r' {
+                // A CR-only file has no `\n` at all: either ends a line for the cap.
+                self.line += u64::from(b == b'\n');
                 self.run = 0;
             } else {
                 self.run += 1;
@@ -254,7 +255,7 @@ impl Table {
                             self.number(r, z)?,
                         );
                         match numeric::normalize_quaternion(&q) {
-                            Some(u) if numeric::norm(q.coords.as_slice()) >= 1e-12 => u,
+                            Some(u) => u,
                             _ => {
                                 return Err(CliError::input(format!(
                                     "{}:{}: the quaternion ({prefix}qw,qx,qy,qz) is zero",

@@ -17,6 +17,27 @@ mod retarget;
 mod solve;
 mod source;
 
+/// Prints one line on stdout. A closed pipe (`kinetik rigs | head -1`) ends the process quietly
+/// with 141 (128 + SIGPIPE, as a shell reports a command killed by it); any other write error is
+/// one line on stderr and exit 2. Never a panic, which `println!` would be.
+pub(crate) fn say_line(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{args}").and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(141);
+        }
+        eprintln!("kinetik: error: cannot write to stdout: {e}");
+        std::process::exit(2);
+    }
+}
+
+/// `println!` for the summaries, through [`say_line`].
+macro_rules! say {
+    ($($t:tt)*) => { $crate::say_line(format_args!($($t)*)) };
+}
+pub(crate) use say;
+
 /// An error for the user: one line, and the exit code.
 #[derive(Debug, Clone)]
 pub(crate) struct CliError {
@@ -228,18 +249,18 @@ pub(crate) struct CompareArgs {
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.cmd {
         Cmd::Rigs => {
-            println!("{:<10} {:>4} {:>6}", "rig", "dof", "links");
+            say!("{:<10} {:>4} {:>6}", "rig", "dof", "links");
             for name in kinetik::rigs::BUILTIN_NAMES {
                 let rig = kinetik::rigs::builtin(name)?;
-                println!("{name:<10} {:>4} {:>6}", rig.dof(), rig.link_count());
+                say!("{name:<10} {:>4} {:>6}", rig.dof(), rig.link_count());
             }
-            println!("chain-N    (a spatial serial chain of N joints)");
+            say!("chain-N    (a spatial serial chain of N joints)");
             Ok(())
         }
         Cmd::Joints(args) => {
             let loaded = source::load(&args, false)?;
             for name in loaded.rig.dof_names() {
-                println!("{name}");
+                say!("{name}");
             }
             Ok(())
         }

@@ -39,11 +39,13 @@ pub fn install_signal_cleanup() {
     });
 }
 
-fn register(p: &Path) {
+/// Registers a temporary for removal by the signal handler.
+pub fn register(p: &Path) {
     PENDING.lock().unwrap_or_else(|e| e.into_inner()).push(p.to_owned());
 }
 
-fn unregister(p: &Path) {
+/// Forgets a temporary (written into place, or removed).
+pub fn unregister(p: &Path) {
     PENDING.lock().unwrap_or_else(|e| e.into_inner()).retain(|q| q != p);
 }
 
@@ -61,6 +63,9 @@ pub fn check(flag: &str, out: &Path, inputs: &[Input<'_>]) -> Result<(), CliErro
         return Err(CliError::input(format!("{flag}: the path is empty")));
     }
     let name = out.display();
+    if out.as_os_str().as_encoded_bytes().ends_with(b"/") {
+        return Err(CliError::input(format!("{flag} {name}: ends in `/`; give a file name")));
+    }
     let Ok(meta) = std::fs::metadata(out) else { return Ok(()) }; // does not exist (yet)
     if meta.is_dir() {
         return Err(CliError::input(format!("{flag} {name}: is a directory; give a file name")));
@@ -78,6 +83,23 @@ pub fn check(flag: &str, out: &Path, inputs: &[Input<'_>]) -> Result<(), CliErro
         }
     }
     Ok(())
+}
+
+/// The file a dangling symlink points to (followed to the end of a chain of links).
+fn dangling_target(link: &Path) -> Option<PathBuf> {
+    let mut p = link.to_owned();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {}
+            _ => return Some(p), // not a link, or not there yet: the file to create
+        }
+        let to = std::fs::read_link(&p).ok()?;
+        p = match p.parent() {
+            Some(dir) if to.is_relative() => dir.join(to),
+            _ => to,
+        };
+    }
+    None // a loop of links: let the write fail on the path as given
 }
 
 /// An output being written: a temporary beside a regular file, or a device written directly.
@@ -108,10 +130,11 @@ impl Output {
             let f = OpenOptions::new().write(true).truncate(true).open(out).map_err(|e| fail(&e))?;
             return Ok(Output { name, sink: Some(Sink::Direct(io::BufWriter::new(f))) });
         }
-        // A symlink to a regular file: replace the file it points to, keep the link.
+        // A symlink to a regular file: replace the file it points to, keep the link; a dangling
+        // one: create the file it points to.
         let target = match &existing {
             Some(_) => std::fs::canonicalize(out).map_err(|e| fail(&e))?,
-            None => out.to_owned(),
+            None => dangling_target(out).unwrap_or_else(|| out.to_owned()),
         };
         let dir = match target.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_owned(),

@@ -86,7 +86,7 @@ pub(crate) struct RetargetArgs {
     #[arg(long, value_enum, default_value = "y")]
     pub(crate) up: Up,
     /// File units to rig units (OFFSETs and position channels), e.g. 0.01 for centimetres to
-    /// metres; the output is written back in file units.
+    /// metres, within [1e-6, 1e6]; the output is written back in file units.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub(crate) scale: f64,
     /// Weight of the pull towards the clip's pose on rotation channels (cost units per rad²).
@@ -113,6 +113,11 @@ fn check_number(name: &str, v: f64, positive: bool) -> Result<(), CliError> {
 pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
     let kind: SolverKind = a.solver.parse()?;
     check_number("--scale", a.scale, true)?;
+    // Beyond this range the clip's numbers lose the digits the solve needs (1e20 left pins 27
+    // file units off; 5e-324 is subnormal and wrote 35.2 back as 35).
+    if !(1e-6..=1e6).contains(&a.scale) {
+        return Err(CliError::input(format!("--scale must be within [1e-6, 1e6], got {}", a.scale)));
+    }
     check_number("--follow-weight", a.follow_weight, false)?;
     if let Some(h) = a.contact_height
         && !h.is_finite()
@@ -250,7 +255,7 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
     let text = kinetik_bvh::write(&result);
     output.write_all(text.as_bytes()).map_err(|e| CliError::input(format!("{}: cannot write: {e}", output.name())))?;
     output.finish()?;
-    println!(
+    crate::say!(
         "{} frames, {} pins ({locked_frames} pin-frames locked), solver {kind}: max pin error {max_err:.3e}, mean {:.1} µs per frame",
         clip.len(),
         pins.len(),

@@ -478,7 +478,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     }
     out.finish()?;
     let s = crate::compare::Stats::of(&times);
-    println!(
+    crate::say!(
         "{} targets, solver {}: success {:.2}%, median {:.1} µs, p95 {:.1} µs, mean {:.1} µs",
         index,
         kind,

@@ -493,3 +493,85 @@ fn a_chain_without_a_movable_joint_is_refused() {
         );
     }
 }
+
+/// Found by an adversarial pass from a fresh clone (after the first round of fixes): each
+/// regression here failed on that build.
+#[test]
+fn second_pass_regressions() {
+    let d = dir();
+    let t = d.path().join("t.csv");
+    std::fs::write(&t, TARGETS).unwrap();
+    // `compare --plot` wrote `<stem>.svg` over an input named so.
+    let urdf = d.path().join("robot.svg");
+    std::fs::copy(urdf_data("panda.urdf"), &urdf).unwrap();
+    let before = std::fs::read(&urdf).unwrap();
+    usage_fails(
+        &[
+            "compare",
+            "--urdf",
+            &s(&urdf),
+            "--tip",
+            "panda_link8",
+            "--targets",
+            "3",
+            "--solvers",
+            "lm",
+            "--plot",
+            &s(d.path()),
+        ]
+        .map(String::from),
+        &["same file as --urdf"],
+    );
+    assert_eq!(std::fs::read(&urdf).unwrap(), before);
+    // A huge `compare --targets` overflowed or aborted.
+    usage_fails(
+        &["compare", "--rig", "two-limb", "--targets", "18446744073709551615"].map(String::from),
+        &["--targets"],
+    );
+    // A closed stdout panicked (exit 101, a backtrace): now exit 141, quietly.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kinetik"))
+        .arg("rigs")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before the first line
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(141), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    // `--out FILE/` ran the whole job before failing; now refused first.
+    usage_fails(
+        &["solve", "--rig", "panda", "--targets", &s(&t), "--out", &format!("{}/", s(&d.path().join("o.csv")))]
+            .map(String::from),
+        &["ends in `/`"],
+    );
+    // A dangling symlink was replaced by a regular file; now the file it names is created.
+    let link = d.path().join("dl.csv");
+    std::os::unix::fs::symlink("made.csv", &link).unwrap();
+    kinetik_ok(["solve", "--rig", "panda", "--targets", &s(&t), "--out", &s(&link)]);
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(std::fs::read_to_string(d.path().join("made.csv")).unwrap().starts_with("row,"));
+    // A CR-only CSV over 1 MiB in all was refused as one long line.
+    let cr = d.path().join("cr.csv");
+    let mut text = String::from("q0,q1,q2,q3,q4,q5,q6\r");
+    while text.len() < (1 << 20) + 1000 {
+        text.push_str("0.1,0.2,0.3,-1.5,0.4,1.2,0.5\r");
+    }
+    std::fs::write(&cr, text).unwrap();
+    kinetik_ok(["fk", "--rig", "panda", "--configs", &s(&cr), "--out", &s(&d.path().join("f.csv"))]);
+    // A tiny but non-zero quaternion was refused as zero (the huge one was normalised).
+    std::fs::write(&t, "x,y,z,qw,qx,qy,qz\n0.088,0,0.926,0,1e-200,0,0\n").unwrap();
+    kinetik_ok(["solve", "--rig", "panda", "--targets", &s(&t), "--out", &s(&d.path().join("o.csv"))]);
+    // `retarget --scale 1e20` wrote a wrecked clip with exit 0.
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../kinetik-bvh/tests/data");
+    let bvh = std::fs::read_dir(&data)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|e| e == "bvh"))
+        .unwrap();
+    usage_fails(
+        &["retarget", "--bvh", &s(&bvh), "--pin", "Hips", "--out", &s(&d.path().join("o.bvh")), "--scale", "1e20"]
+            .map(String::from),
+        &["--scale must be within"],
+    );
+}

@@ -248,9 +248,39 @@ pub fn drive<M: Method + ?Sized>(
         let (t, it, _) = iterate(&mut driven, f1, iterations, &stop, &mut stagnation, history);
         termination = t;
         iterations = it;
-        // The report's cost is the whole problem's, at the point the stage ended.
         report.q.clear();
         report.q.extend_from_slice(method.q());
+        // The stage can end in a local minimum of the goals next to where the secondary terms
+        // held the solve; a strong prior holds every attempt at the same place, so restarts
+        // would not help. Then the goals alone run from this attempt's own start too, and that
+        // result is kept if it meets them (report.q keeps the stage's end meanwhile).
+        let retry = iterations < options.max_iterations
+            && !matches!(termination, Termination::NumericalFailure | Termination::TimeBudget)
+            && !stop.goals_met(problem, &method.workspace().kinematics);
+        if retry {
+            let start = method.start_point();
+            start.clear();
+            start.extend_from_slice(q0);
+            problem.bounds().project(start);
+            method.start_frames(problem);
+            let f2 = method.start_cost(&mut counted, true);
+            let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
+            let history = options.record_history.then_some(&mut report.history);
+            let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
+            let (t, it, _) = iterate(&mut driven, f2, iterations, &stop, &mut stagnation, history);
+            iterations = it;
+            if stop.goals_met(problem, &method.workspace().kinematics) {
+                termination = t;
+                report.q.clear();
+                report.q.extend_from_slice(method.q());
+            } else {
+                let start = method.start_point();
+                start.clear();
+                start.extend_from_slice(&report.q);
+                method.start_frames(problem);
+            }
+        }
+        // The report's cost is the whole problem's, at the point the stage ended.
         f = problem.evaluate_unchecked(&report.q, method.workspace_mut(), false);
         counted.residuals += 1;
     }

@@ -133,7 +133,6 @@ fn frame(row: &[f64], c: usize, pose: bool, at: &str) -> PyResult<Isometry3<f64>
     }
     let q = Quaternion::new(row[c + 3], row[c + 4], row[c + 5], row[c + 6]);
     let u = kinetik::kinetik_core::numeric::normalize_quaternion(&q)
-        .filter(|_| kinetik::kinetik_core::numeric::norm(q.coords.as_slice()) >= 1e-12)
         .ok_or_else(|| err(format!("{at}: the quaternion (qw, qx, qy, qz) is zero")))?;
     Ok(Isometry3::from_parts(t, u))
 }
