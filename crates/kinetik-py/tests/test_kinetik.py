@@ -93,6 +93,18 @@ def test_fk_matches_the_published_dh_table(panda):
     assert np.array_equal(panda.fk(np.asfortranarray(qs)), poses)  # and any layout
 
 
+def test_fk_matches_the_rust_fk_of_the_cli(tmp_path):
+    robot = kinetik.Robot.from_urdf(DATA / "panda.urdf", tips=["panda_link8", "panda_hand_tcp"], base="panda_link0")
+    qs = random_q(robot, 30, 7)
+    c = tmp_path / "q.csv"
+    np.savetxt(c, qs, delimiter=",", header=",".join(f"q{i}" for i in range(7)), comments="", fmt="%.17g")
+    out = tmp_path / "p.csv"
+    cmd = [kinetik_bin(), "fk", "--urdf", DATA / "panda.urdf", "--base", "panda_link0", "--tip", "panda_link8", "--tip", "panda_hand_tcp", "--configs", c, "--out", out]
+    subprocess.run(cmd, check=True, capture_output=True)
+    cli = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert np.array_equal(cli, robot.fk(np.loadtxt(c, delimiter=",", skiprows=1))), "Python and the CLI computed different FK"
+
+
 def test_fk_of_a_urdf_with_several_tips():
     nao = kinetik.Robot.from_urdf(DATA / "nao_like.urdf", tips=["l_gripper", "r_sole"], base="torso")
     assert nao.dof == 5 + 6
