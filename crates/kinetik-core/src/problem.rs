@@ -445,10 +445,26 @@ impl Problem {
     /// rows set to zero when `goals_only`: the goals' own least-squares problem on the same
     /// workspace layout, for the driver's goal-priority stage (docs/design.md, "Defaults").
     pub fn evaluate_terms_masked(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool, goals_only: bool) -> f64 {
-        let Workspace { kinematics, residual, jacobian, .. } = ws;
+        let Workspace { kinematics, residual, jacobian, structure } = ws;
         let ctx = EvalContext { rig: &self.rig, q, kinematics };
         if with_jacobian {
-            jacobian.as_mut_slice().fill(0.0); // a memset (DMatrix::fill walks elements)
+            if structure.diagonal_blocks().is_empty() {
+                jacobian.as_mut_slice().fill(0.0); // a memset (DMatrix::fill walks elements)
+            } else {
+                // A diagonal block writes its diagonal only, and its other entries are zero from
+                // the workspace's creation on: clear the dense rows and those diagonals, not the
+                // n × n blocks (a retarget's J is mostly such blocks; the memset was 9 % of it).
+                let m = jacobian.nrows();
+                let js = jacobian.as_mut_slice();
+                for (c, col) in js.chunks_mut(m.max(1)).enumerate() {
+                    for &(a, b) in structure.dense_ranges() {
+                        col[a..b].fill(0.0);
+                    }
+                    for &d in structure.diagonal_blocks() {
+                        col[d + c] = 0.0;
+                    }
+                }
+            }
         }
         for (block, &off) in self.blocks.iter().zip(&self.offsets) {
             let t = self.block_term(block);

@@ -172,8 +172,11 @@ impl StepRule for LmOptions {
         }
         let mut hessian_ready = !dual;
         // max diag(JᵀJ) = the largest squared column norm of J.
-        let max_diag =
-            if dual { max_column_norm2(&b.ws) } else { (0..b.ne.dim()).map(|i| b.ne.a[(i, i)]).fold(0.0f64, f64::max) };
+        let max_diag = if dual {
+            b.ne.max_column_norm2(&b.ws)
+        } else {
+            (0..b.ne.dim()).map(|i| b.ne.a[(i, i)]).fold(0.0f64, f64::max)
+        };
         if st.lambda.is_nan() {
             st.lambda = match opts.damping {
                 Damping::Nielsen { tau } => tau * max_diag.max(f64::MIN_POSITIVE),
@@ -245,11 +248,4 @@ impl StepRule for LmOptions {
         }
         (None, used_lambda)
     }
-}
-
-/// The largest squared column norm of J, i.e. max diag(JᵀJ), without forming JᵀJ.
-fn max_column_norm2(ws: &kinetik_core::Workspace) -> f64 {
-    let j = ws.jacobian();
-    let m = j.nrows();
-    j.as_slice().chunks(m.max(1)).map(|c| c.iter().map(|x| x * x).sum::<f64>()).fold(0.0, f64::max)
 }

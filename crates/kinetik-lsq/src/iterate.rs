@@ -50,10 +50,12 @@ impl LsqBuffers {
     /// Buffers sized for `p`.
     pub fn new(p: &Problem) -> Self {
         let n = p.dof();
+        let ws = p.workspace();
+        let ne = NormalEquations::with_structure(n, p.residual_dim(), ws.structure());
         LsqBuffers {
-            ws: p.workspace(),
+            ws,
             trial_ws: p.workspace(),
-            ne: NormalEquations::with_residuals(n, p.residual_dim()),
+            ne,
             q: Vec::with_capacity(n),
             trial: vec![0.0; n],
             ws_has_jacobian: false,

@@ -36,6 +36,15 @@ pub struct NormalEquations {
     pub(crate) k_all: DMatrix<f64>,
     pub(crate) k: DMatrix<f64>,
     pub(crate) y: DVector<f64>,
+    /// The Woodbury form, for problems with diagonal blocks (regularisers, priors on θ): the
+    /// dense rows' indices, `Σ J[d+i][i]²` per column over the diagonal blocks, and the
+    /// m_d×m_d system with its right side and the n-vector `z = E⁻¹b` (see
+    /// [`solve_dual`](Self::solve_dual)). Empty without diagonal blocks.
+    pub(crate) dense_rows: Vec<usize>,
+    pub(crate) ediag: Vec<f64>,
+    pub(crate) kw: DMatrix<f64>,
+    pub(crate) yw: DVector<f64>,
+    pub(crate) zw: Vec<f64>,
 }
 
 impl NormalEquations {
@@ -58,13 +67,41 @@ impl NormalEquations {
             k_all: DMatrix::zeros(m, m),
             k: DMatrix::zeros(m, m),
             y: DVector::zeros(m),
+            dense_rows: Vec::new(),
+            ediag: Vec::new(),
+            kw: DMatrix::zeros(0, 0),
+            yw: DVector::zeros(0),
+            zw: Vec::new(),
         }
+    }
+
+    /// Buffers for n parameters and the m rows of `structure`: with diagonal blocks the dual
+    /// form is the Woodbury form over the dense rows (see [`solve_dual`](Self::solve_dual)).
+    pub fn with_structure(n: usize, m: usize, structure: &kinetik_core::RowStructure) -> Self {
+        if structure.diagonal_blocks().is_empty() {
+            return Self::with_residuals(n, m);
+        }
+        let mut ne = Self::with_residuals(n, 0);
+        {
+            ne.dense_rows = structure.dense_ranges().iter().flat_map(|&(a, b)| a..b).collect();
+            let md = ne.dense_rows.len();
+            ne.ediag = vec![0.0; n];
+            ne.kw = DMatrix::zeros(md, md);
+            ne.yw = DVector::zeros(md);
+            ne.zw = vec![0.0; n];
+        }
+        ne
+    }
+
+    /// Whether the Woodbury form (diagonal blocks present) is the dual form of these buffers.
+    fn woodbury(&self) -> bool {
+        !self.ediag.is_empty()
     }
 
     /// Whether the dual form is available and cheaper: fewer than half as many residuals as
     /// parameters (the threshold measured in docs/design.md, "Dual form").
     pub fn dual_pays(&self) -> bool {
-        let m = self.y.len();
+        let m = if self.woodbury() { self.dense_rows.len() } else { self.y.len() };
         m > 0 && 2 * m < self.dim()
     }
 
@@ -165,6 +202,14 @@ impl NormalEquations {
     pub fn assemble_dual(&mut self, ws: &Workspace) {
         let j = ws.jacobian();
         let (m, n) = (j.nrows(), j.ncols());
+        if self.woodbury() {
+            // E's part that does not depend on λ: the diagonal blocks' squares per column.
+            let js = j.as_slice();
+            for (i, e) in self.ediag.iter_mut().enumerate() {
+                *e = ws.structure().diagonal_blocks().iter().map(|&d| js[i * m + d + i].powi(2)).sum();
+            }
+            return;
+        }
         let (js, k) = (j.as_slice(), self.k_all.as_mut_slice());
         k.fill(0.0);
         for c in 0..n {
@@ -183,7 +228,18 @@ impl NormalEquations {
     /// `false` when the m×m system is not numerically positive definite (λ = 0 at a singular
     /// pose); the caller then uses the primal [`solve`](Self::solve), whose pivoted fallback
     /// handles it.
+    ///
+    /// With diagonal blocks (regularisers and priors on θ, one row per parameter) J has more rows
+    /// than parameters, but `JᵀJ = GᵀG + Δ` with G the m_d dense rows and Δ diagonal, so the
+    /// damped system `(G_FᵀG_F + E) s_F = b`, `E = Δ + λI`, `b = −g_F − G_FᵀG_P s_P`, is solved
+    /// by the Woodbury identity: `s_F = z − E⁻¹G_Fᵀ y`, `z = E⁻¹b`,
+    /// `(I + G_F E⁻¹ G_Fᵀ) y = G_F z`, an m_d×m_d system (a retargeted 72-parameter clip with
+    /// two pins: 6 × 6 instead of 72 × 72). It needs E > 0 on every free column; where a column
+    /// has no diagonal row and λ = 0 it returns `false` for the primal fallback.
     pub fn solve_dual(&mut self, ws: &Workspace, lambda: f64, rel_tol: f64) -> bool {
+        if self.woodbury() {
+            return self.solve_woodbury(ws, lambda, rel_tol);
+        }
         let (j, r) = (ws.jacobian(), ws.residual());
         let (m, n) = (j.nrows(), j.ncols());
         debug_assert_eq!(self.y.len(), m);
@@ -228,6 +284,99 @@ impl NormalEquations {
                 0.0
             } else {
                 dot(&js[c * m..(c + 1) * m], ys)
+            };
+        }
+        true
+    }
+
+    /// `max diag(JᵀJ)`, the largest squared column norm of J, without forming JᵀJ: after
+    /// [`assemble_dual`](Self::assemble_dual), over the dense rows plus the diagonal blocks'
+    /// squares in the Woodbury form (m_d·n products instead of m·n: a third of a retarget's
+    /// time went to summing the diagonal rows' zeros).
+    pub fn max_column_norm2(&self, ws: &Workspace) -> f64 {
+        let j = ws.jacobian();
+        let m = j.nrows();
+        let js = j.as_slice();
+        if self.woodbury() {
+            (0..j.ncols())
+                .map(|c| self.ediag[c] + self.dense_rows.iter().map(|&r| js[c * m + r].powi(2)).sum::<f64>())
+                .fold(0.0, f64::max)
+        } else {
+            js.chunks(m.max(1)).map(|c| c.iter().map(|x| x * x).sum::<f64>()).fold(0.0, f64::max)
+        }
+    }
+
+    fn solve_woodbury(&mut self, ws: &Workspace, lambda: f64, rel_tol: f64) -> bool {
+        let j = ws.jacobian();
+        let (m, n) = (j.nrows(), j.ncols());
+        let js = j.as_slice();
+        let md = self.dense_rows.len();
+        let rows = &self.dense_rows;
+        let fixed = |c: usize| self.active[c] || self.pinned[c];
+        // G_P s_P over the dense rows (the pinned moves' effect), in yw for now.
+        let gp = self.yw.as_mut_slice();
+        gp.fill(0.0);
+        for c in (0..n).filter(|&c| self.pinned[c]) {
+            for (v, &r) in gp.iter_mut().zip(rows) {
+                *v += js[c * m + r] * self.pinned_step[c];
+            }
+        }
+        // z = E⁻¹ b over the free columns.
+        for c in 0..n {
+            if fixed(c) {
+                self.zw[c] = 0.0;
+                continue;
+            }
+            let e = self.ediag[c] + lambda;
+            if !(e > 0.0 && e.is_finite()) {
+                return false;
+            }
+            let col = &js[c * m..(c + 1) * m];
+            let mut b = -self.g[c];
+            for (v, &r) in gp.iter().zip(rows) {
+                b -= col[r] * v;
+            }
+            self.zw[c] = b / e;
+        }
+        // K = I + G_F E⁻¹ G_Fᵀ (lower triangle) and w = G_F z, into kw and yw.
+        let k = self.kw.as_mut_slice();
+        k.fill(0.0);
+        let w = self.yw.as_mut_slice();
+        w.fill(0.0);
+        for c in (0..n).filter(|&c| !fixed(c)) {
+            let col = &js[c * m..(c + 1) * m];
+            let inv = 1.0 / (self.ediag[c] + lambda);
+            for (b, &rb) in rows.iter().enumerate() {
+                let cb = col[rb];
+                w[b] += cb * self.zw[c];
+                if cb == 0.0 {
+                    continue;
+                }
+                let t = inv * cb;
+                for (a, &ra) in rows.iter().enumerate().skip(b) {
+                    k[a + b * md] += col[ra] * t;
+                }
+            }
+        }
+        for b in 0..md {
+            k[b + b * md] += 1.0;
+            for a in b + 1..md {
+                k[b + a * md] = k[a + b * md];
+            }
+        }
+        if !cholesky_solve(&mut self.kw, &mut self.yw, rel_tol) {
+            return false;
+        }
+        let y = self.yw.as_slice();
+        for c in 0..n {
+            self.step[c] = if self.pinned[c] {
+                self.pinned_step[c]
+            } else if self.active[c] {
+                0.0
+            } else {
+                let col = &js[c * m..(c + 1) * m];
+                let gy: f64 = rows.iter().zip(y).map(|(&r, yv)| col[r] * yv).sum();
+                self.zw[c] - gy / (self.ediag[c] + lambda)
             };
         }
         true

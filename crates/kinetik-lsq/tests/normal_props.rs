@@ -135,6 +135,19 @@ proptest! {
         });
         let d = (&dual.step - &s).amax();
         prop_assert!(d <= 1e-7 * (1.0 + s.amax()), "dual and primal steps differ by {d}");
+        // And the Woodbury form over the dense rows, when the problem has diagonal blocks
+        // (regularisers, priors on θ, soft limits): the same step again.
+        let mut wood = NormalEquations::with_structure(n, m, ws.structure());
+        wood.assemble(&ws);
+        wood.assemble_dual(&ws);
+        wood.update_active_set(&q, p.bounds());
+        wood.solve_in_box(&q, p.bounds(), |ne| {
+            if !ne.solve_dual(&ws, lambda, 1e-14) {
+                ne.solve(|_, _| lambda, 1e-14);
+            }
+        });
+        let d = (&wood.step - &s).amax();
+        prop_assert!(d <= 1e-7 * (1.0 + s.amax()), "Woodbury and primal steps differ by {d} (blocks {kinds:?})");
     }
 
     #[test]

@@ -60,11 +60,13 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
     /// Whether the rows are structurally diagonal: exactly n rows, row i depending on θᵢ alone
     /// (so its Jacobian is diagonal). Solvers then form `JᵀJ` from the other rows plus a
     /// diagonal ([`RowStructure`](crate::RowStructure)). Default `false`; a term that says
-    /// `true` must have `dim() == n` (checked when it is added).
+    /// `true` must have `dim() == n` (checked when it is added) and write only the diagonal of
+    /// its Jacobian: the other entries are zero and are not cleared between evaluations.
     fn diagonal(&self) -> bool {
         false
     }
     /// Writes all `dim()` residuals into `residual` and, if asked, the `dim() × n` Jacobian into
-    /// `jacobian`, which the caller has zeroed.
+    /// `jacobian`, which the caller has zeroed (for a [diagonal](Self::diagonal) term: whose
+    /// off-diagonal entries are zero).
     fn evaluate(&self, ctx: &EvalContext<'_>, residual: &mut [f64], jacobian: Option<&mut DMatrixViewMut<'_, f64>>);
 }
