@@ -87,15 +87,20 @@ impl<R: Read> Read for Capped<R> {
 pub struct CsvStream {
     path: String,
     headers: Vec<String>,
-    records: csv::StringRecordsIntoIter<Capped<std::fs::File>>,
+    records: csv::StringRecordsIntoIter<Capped<Box<dyn Read>>>,
     done: bool,
 }
 
 impl CsvStream {
-    /// Opens `path` and reads its header row.
+    /// Opens `path` (`-`: standard input) and reads its header row.
     pub fn open(path: &Path) -> Result<CsvStream, CliError> {
-        let name = path.display().to_string();
-        let file = std::fs::File::open(path).map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
+        let stdin = path.as_os_str() == "-";
+        let name = if stdin { "<stdin>".to_owned() } else { path.display().to_string() };
+        let file: Box<dyn Read> = if stdin {
+            Box::new(std::io::stdin())
+        } else {
+            Box::new(std::fs::File::open(path).map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?)
+        };
         let mut rdr = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(Capped {
             inner: file,
             line: 1,
@@ -291,7 +296,9 @@ fn csv_reason(name: &str, e: &csv::Error) -> String {
     }
 }
 
-/// A number as the output files print it: shortest round-trip form.
+/// A number as the output files print it: the shortest digits that read back to the same f64
+/// (ryu's form, as serde and csv users expect: `1.1562576065952918e-10`, `0.5`, `2.0`), never
+/// the long fixed notation of `{}` for tiny and huge values.
 pub fn num(v: f64) -> String {
-    format!("{v}")
+    if v.is_finite() { ryu::Buffer::new().format_finite(v).to_owned() } else { format!("{v}") }
 }

@@ -86,9 +86,10 @@ struct Cli {
 enum Cmd {
     /// List the built-in rigs (name, DOF, links).
     Rigs,
-    /// Print the joints behind the columns q0..q{n-1}, in order, one a line.
+    /// The joints behind the columns q0..q{n-1}, in order: name, type, limits (with units), and
+    /// the link each joint moves (parent → child).
     #[command(allow_negative_numbers = true)]
-    Joints(RigArgs),
+    Joints(JointsArgs),
     /// Forward kinematics: tip poses for the configurations in a CSV file.
     #[command(allow_negative_numbers = true)]
     Fk(FkArgs),
@@ -122,6 +123,26 @@ pub(crate) struct RigArgs {
     /// A built-in rig (see `kinetik rigs`).
     #[arg(long)]
     pub(crate) rig: Option<String>,
+}
+
+/// `kinetik joints` arguments.
+#[derive(Args)]
+struct JointsArgs {
+    #[command(flatten)]
+    rig: RigArgs,
+    /// Output format: an aligned table, or CSV (column, name, type, lower, upper, unit, parent,
+    /// child) for scripts.
+    #[arg(long, value_enum, default_value = "table")]
+    format: Format,
+}
+
+/// How `joints` prints.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum Format {
+    /// Aligned columns for reading.
+    Table,
+    /// Comma-separated values with a header, for scripts.
+    Csv,
 }
 
 #[derive(Args)]
@@ -258,9 +279,87 @@ fn run(cli: Cli) -> Result<(), CliError> {
             Ok(())
         }
         Cmd::Joints(args) => {
-            let loaded = source::load(&args, false)?;
-            for name in loaded.rig.dof_names() {
-                say!("{name}");
+            let loaded = source::load(&args.rig, false)?;
+            let rig = &loaded.rig;
+            let rows: Vec<[String; 8]> = rig
+                .joints()
+                .iter()
+                .enumerate()
+                .filter_map(|(k, j)| match j.actuation {
+                    kinetik::Actuation::Dof(d) => Some((d, k, j)),
+                    _ => None,
+                })
+                .map(|(d, k, j)| {
+                    let (kind, unit) = match j.kind {
+                        kinetik::JointKind::Prismatic { .. } => ("prismatic", "m"),
+                        _ => ("revolute", "rad"),
+                    };
+                    let l = rig.limits()[d];
+                    [
+                        format!("q{d}"),
+                        j.name.clone(),
+                        kind.to_owned(),
+                        csvio::num(l.lower),
+                        csvio::num(l.upper),
+                        unit.to_owned(),
+                        rig.links()[j.parent.index()].name.clone(),
+                        rig.links()[k + 1].name.clone(),
+                    ]
+                })
+                .collect();
+            match args.format {
+                Format::Csv => {
+                    say!("column,name,type,lower,upper,unit,parent,child");
+                    for r in &rows {
+                        let quoted: Vec<String> = r.iter().map(|f| csv_field(f)).collect();
+                        say!("{}", quoted.join(","));
+                    }
+                }
+                Format::Table => {
+                    let head = ["column", "name", "type", "lower", "upper", "unit", "parent → child"];
+                    let cells: Vec<[String; 7]> = rows
+                        .iter()
+                        .map(|r| {
+                            [
+                                r[0].clone(),
+                                r[1].clone(),
+                                r[2].clone(),
+                                r[3].clone(),
+                                r[4].clone(),
+                                r[5].clone(),
+                                format!("{} → {}", r[6], r[7]),
+                            ]
+                        })
+                        .collect();
+                    let width = |c: usize| {
+                        cells.iter().map(|r| r[c].chars().count()).chain([head[c].chars().count()]).max().unwrap_or(0)
+                    };
+                    let w: Vec<usize> = (0..7).map(width).collect();
+                    let line = |r: [&str; 7]| {
+                        let mut s = String::new();
+                        for (c, v) in r.iter().enumerate() {
+                            let pad = w[c] - v.chars().count();
+                            // Numbers right-aligned, text left-aligned.
+                            if c == 3 || c == 4 {
+                                s.push_str(&" ".repeat(pad));
+                                s.push_str(v);
+                            } else {
+                                s.push_str(v);
+                                if c < 6 {
+                                    s.push_str(&" ".repeat(pad));
+                                }
+                            }
+                            if c < 6 {
+                                s.push_str("  ");
+                            }
+                        }
+                        s
+                    };
+                    say!("{}", line(head));
+                    for r in &cells {
+                        say!("{}", line([&r[0], &r[1], &r[2], &r[3], &r[4], &r[5], &r[6]].map(|x| x.as_str())));
+                    }
+                }
             }
             Ok(())
         }
@@ -269,6 +368,11 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Cmd::Retarget(args) => retarget::retarget(&args),
         Cmd::Compare(args) => compare::compare(&args),
     }
+}
+
+/// A CSV field, quoted where it holds a separator, quote or line break.
+fn csv_field(f: &str) -> String {
+    if f.contains([',', '"', '\n', '\r']) { format!("\"{}\"", f.replace('"', "\"\"")) } else { f.to_owned() }
 }
 
 /// One line for the user: control characters (a quoted line break in an echoed field) escaped.

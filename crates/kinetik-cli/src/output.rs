@@ -49,6 +49,11 @@ pub fn unregister(p: &Path) {
     PENDING.lock().unwrap_or_else(|e| e.into_inner()).retain(|q| q != p);
 }
 
+/// Whether `p` is `-`: stdout for an output, stdin for an input, as Unix tools read it.
+pub fn is_stdio(p: &Path) -> bool {
+    p.as_os_str() == "-"
+}
+
 /// An input file of the run, by the flag that named it, for the same-file check.
 pub struct Input<'a> {
     /// The flag, e.g. `--targets`.
@@ -61,6 +66,9 @@ pub struct Input<'a> {
 pub fn check(flag: &str, out: &Path, inputs: &[Input<'_>]) -> Result<(), CliError> {
     if out.as_os_str().is_empty() {
         return Err(CliError::input(format!("{flag}: the path is empty")));
+    }
+    if is_stdio(out) {
+        return Ok(()); // stdout: nothing to overwrite
     }
     let name = out.display();
     if out.as_os_str().as_encoded_bytes().ends_with(b"/") {
@@ -114,6 +122,8 @@ enum Sink {
     Replace { tmp: tempfile::NamedTempFile, target: PathBuf, writer: io::BufWriter<File> },
     /// A device, FIFO or other non-regular file.
     Direct(io::BufWriter<File>),
+    /// `-`: standard output.
+    Stdout(io::BufWriter<io::Stdout>),
 }
 
 impl Output {
@@ -121,6 +131,9 @@ impl Output {
     /// fails at once.
     pub fn open(flag: &str, out: &Path, inputs: &[Input<'_>]) -> Result<Output, CliError> {
         check(flag, out, inputs)?;
+        if is_stdio(out) {
+            return Ok(Output { name: "<stdout>".into(), sink: Some(Sink::Stdout(io::BufWriter::new(io::stdout()))) });
+        }
         let name = out.display().to_string();
         let fail = |e: &dyn std::fmt::Display| CliError::input(format!("{name}: cannot write: {e}"));
         let existing = std::fs::metadata(out).ok();
@@ -171,6 +184,7 @@ impl Output {
         match self.sink.take() {
             None => Ok(()),
             Some(Sink::Direct(mut w)) => w.flush().map_err(|e| fail("write", &e)),
+            Some(Sink::Stdout(mut w)) => w.flush().map_err(|e| stdout_failed(&e)),
             Some(Sink::Replace { tmp, target, mut writer }) => {
                 let path = tmp.path().to_owned();
                 let done = (|| {
@@ -200,6 +214,7 @@ impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match &mut self.sink {
             Some(Sink::Replace { writer, .. } | Sink::Direct(writer)) => writer.write(buf),
+            Some(Sink::Stdout(w)) => w.write(buf),
             None => Err(io::Error::other("output already finished")),
         }
     }
@@ -207,9 +222,19 @@ impl Write for Output {
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.sink {
             Some(Sink::Replace { writer, .. } | Sink::Direct(writer)) => writer.flush(),
+            Some(Sink::Stdout(w)) => w.flush(),
             None => Ok(()),
         }
     }
+}
+
+/// A failed write to stdout: a closed pipe ends the process quietly with 141, as for the
+/// summaries (`say_line`); anything else is an error.
+fn stdout_failed(e: &io::Error) -> CliError {
+    if e.kind() == io::ErrorKind::BrokenPipe {
+        std::process::exit(141);
+    }
+    CliError::input(format!("<stdout>: cannot write: {e}"))
 }
 
 /// A CSV output: rows written as they are made, the file replaced only by [`finish`](Self::finish).
@@ -228,7 +253,13 @@ impl CsvOut {
         Ok(c)
     }
 
-    fn fail(&self, e: &dyn std::fmt::Display) -> CliError {
+    fn fail(&self, e: &csv::Error) -> CliError {
+        if let csv::ErrorKind::Io(io) = e.kind()
+            && io.kind() == io::ErrorKind::BrokenPipe
+            && self.name == "<stdout>"
+        {
+            std::process::exit(141);
+        }
         CliError::input(format!("{}: cannot write: {e}", self.name))
     }
 
@@ -240,7 +271,13 @@ impl CsvOut {
     /// Flushes and puts the file in place.
     pub fn finish(self) -> Result<(), CliError> {
         let name = self.name;
-        let o = self.w.into_inner().map_err(|e| CliError::input(format!("{name}: cannot write: {}", e.error())))?;
+        let o = self.w.into_inner().map_err(|e| {
+            if name == "<stdout>" {
+                stdout_failed(e.error())
+            } else {
+                CliError::input(format!("{name}: cannot write: {}", e.error()))
+            }
+        })?;
         o.finish()
     }
 }

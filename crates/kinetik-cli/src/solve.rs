@@ -35,6 +35,7 @@ pub fn fk(args: &RigArgs, configs: &Path, out: &Path) -> Result<(), CliError> {
         inputs.push(Input { flag: "--urdf", path: u });
     }
     output::check("--out", out, &inputs)?;
+    one_stdin(&inputs)?;
     let loaded = source::load(args, true)?;
     let rig = &loaded.rig;
     let mut stream = CsvStream::open(configs)?;
@@ -68,6 +69,18 @@ pub fn fk(args: &RigArgs, configs: &Path, out: &Path) -> Result<(), CliError> {
         }
     }
     w.finish()
+}
+
+/// At most one input may be `-` (standard input can be read once).
+fn one_stdin(inputs: &[Input<'_>]) -> Result<(), CliError> {
+    let flags: Vec<&str> = inputs.iter().filter(|i| output::is_stdio(i.path)).map(|i| i.flag).collect();
+    if flags.len() > 1 {
+        return Err(CliError::input(format!(
+            "{} all read `-`: standard input can be given to one of them",
+            flags.join(", ")
+        )));
+    }
+    Ok(())
 }
 
 /// `v` as written, or an error if it is not finite: no NaN or inf reaches an output file (the
@@ -268,6 +281,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         inputs.push(Input { flag: "--init", path: Path::new(&a.init) });
     }
     output::check("--out", &a.out, &inputs)?;
+    one_stdin(&inputs)?;
     let loaded = source::load(&a.rig, true)?;
     let goal_weights = weights(&a.weight, &loaded)?;
     let prior = prior(a, loaded.rig.dof())?;
@@ -478,7 +492,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     }
     out.finish()?;
     let s = crate::compare::Stats::of(&times);
-    crate::say!(
+    let summary = format!(
         "{} targets, solver {}: success {:.2}%, median {:.1} µs, p95 {:.1} µs, mean {:.1} µs",
         index,
         kind,
@@ -487,6 +501,12 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         s.p95,
         s.mean
     );
+    // With `--out -` the rows are on stdout: the summary goes to stderr.
+    if output::is_stdio(&a.out) {
+        eprintln!("{summary}");
+    } else {
+        crate::say!("{summary}");
+    }
     Ok(())
 }
 

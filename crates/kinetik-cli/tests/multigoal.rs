@@ -196,10 +196,10 @@ fn urdf_several_tips_union_of_chains_in_file_order_round_trip() {
     assert_eq!(expected.len(), 8, "seven arm joints and a finger: {expected:?}");
     assert!(!expected.contains(&"panda_lidar_spin_joint"), "a joint off the chains is not included");
     let u = urdf.to_str().unwrap();
-    let mut args = vec!["joints", "--urdf", u];
+    let mut args = vec!["joints", "--format", "csv", "--urdf", u];
     args.extend(tip_args(&tips));
-    let printed = kinetik_ok(&args);
-    assert_eq!(printed.lines().collect::<Vec<_>>(), expected, "kinetik joints with several --tip");
+    let printed = common::joint_names(&kinetik_ok(&args));
+    assert_eq!(printed, expected, "kinetik joints with several --tip");
 
     // Round trip with pose goals on both tips.
     let rig = kinetik::urdf::load_file(&urdf, &Default::default()).unwrap().whole_tree().unwrap();

@@ -73,9 +73,17 @@ fn fk_matches_the_python_dh_reference() {
 #[test]
 fn urdf_joints_in_column_order() {
     let urdf = urdf_data("panda.urdf");
-    let out = kinetik_ok(["joints", "--urdf", urdf.to_str().unwrap(), "--tip", "panda_link8"]);
+    let out = kinetik_ok(["joints", "--format", "csv", "--urdf", urdf.to_str().unwrap(), "--tip", "panda_link8"]);
     let want: Vec<String> = (1..=7).map(|i| format!("panda_joint{i}")).collect();
-    assert_eq!(out.lines().collect::<Vec<_>>(), want);
+    assert_eq!(common::joint_names(&out), want);
+    // Types, limits with units and links (the Franka limits the URDF's comment cites; joint 4
+    // bends one way only).
+    let row4 = out.lines().nth(4).unwrap();
+    assert_eq!(row4, "q3,panda_joint4,revolute,-3.0718,-0.0698,rad,panda_link3,panda_link4");
+    // The table for reading: a header and one aligned row a joint.
+    let table = kinetik_ok(["joints", "--urdf", urdf.to_str().unwrap(), "--tip", "panda_link8"]);
+    assert!(table.lines().next().unwrap().starts_with("column  name"), "{table}");
+    assert!(table.contains("panda_link3 → panda_link4"), "{table}");
 }
 
 #[test]
@@ -118,9 +126,9 @@ fn urdf_chain_from_a_base_link() {
     // tip pose seen from panda_link2's frame: T2^-1 T8, both from the root.
     let urdf = urdf_data("panda.urdf");
     let u = urdf.to_str().unwrap();
-    let out = kinetik_ok(["joints", "--urdf", u, "--base", "panda_link2", "--tip", "panda_link8"]);
+    let out = kinetik_ok(["joints", "--format", "csv", "--urdf", u, "--base", "panda_link2", "--tip", "panda_link8"]);
     let want: Vec<String> = (3..=7).map(|i| format!("panda_joint{i}")).collect();
-    assert_eq!(out.lines().collect::<Vec<_>>(), want);
+    assert_eq!(common::joint_names(&out), want);
 
     let full = random_configs(&kinetik::rigs::panda(), 5, 43, 0.0);
     let t8 = fk(&["--urdf", u, "--tip", "panda_link8"], &full);
@@ -156,6 +164,10 @@ fn rigs_lists_the_builtins_with_their_dof() {
     }
     // And the joints command agrees with the DOF.
     for (name, dof) in [("two-limb", 2), ("panda", 7), ("ur5", 6), ("humanoid", 29)] {
-        assert_eq!(kinetik_ok(["joints", "--rig", name]).lines().count(), dof, "joints --rig {name}");
+        assert_eq!(
+            common::joint_names(&kinetik_ok(["joints", "--format", "csv", "--rig", name])).len(),
+            dof,
+            "joints --rig {name}"
+        );
     }
 }

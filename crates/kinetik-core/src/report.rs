@@ -162,12 +162,12 @@ impl SolveReport {
 
     /// Largest position error over the goals (m).
     pub fn max_position_error(&self) -> f64 {
-        self.goal_errors.iter().map(|e| e.position).fold(0.0, f64::max)
+        crate::numeric::max_or_nan(self.goal_errors.iter().map(|e| e.position))
     }
 
     /// Largest rotation error over the goals (rad).
     pub fn max_rotation_error(&self) -> f64 {
-        self.goal_errors.iter().map(|e| e.rotation).fold(0.0, f64::max)
+        crate::numeric::max_or_nan(self.goal_errors.iter().map(|e| e.rotation))
     }
 
     /// Whether every goal is within `pos_tol` metres and `rot_tol` radians.
@@ -175,18 +175,30 @@ impl SolveReport {
         self.max_position_error() <= pos_tol && self.max_rotation_error() <= rot_tol
     }
 
-    /// One line, like Ceres' `BriefReport()`.
+    /// One line, like Ceres' `BriefReport()`, leading with the outcome: whether the goals are
+    /// met within the default success tolerances ([`RestartOptions`](crate::RestartOptions):
+    /// 1e-4 m, 1e-3 rad), the largest errors, iterations, restarts and time; then the solver
+    /// and why it stopped.
     pub fn brief(&self) -> String {
+        let d = crate::RestartOptions::default();
+        let outcome = if self.goal_errors.is_empty() {
+            "no goals"
+        } else if self.goals_met(d.position_tolerance, d.rotation_tolerance) {
+            "goals met"
+        } else {
+            "goals not met"
+        };
         format!(
-            "{}: {} after {} iterations, cost {:.3e} -> {:.3e}, max errors {:.2e} m / {:.2e} rad, {:?}",
-            self.solver,
-            self.termination,
-            self.iterations,
-            self.initial_cost,
-            self.final_cost,
+            "{outcome}: errors {:.2e} m, {:.2e} rad; {} iterations, {} restarts, {:?}; {} stopped: {} (cost {:.3e} -> {:.3e})",
             self.max_position_error(),
             self.max_rotation_error(),
-            self.elapsed
+            self.iterations,
+            self.restarts,
+            self.elapsed,
+            self.solver,
+            self.termination,
+            self.initial_cost,
+            self.final_cost,
         )
     }
 
@@ -253,5 +265,26 @@ impl SolveReport {
             self.termination = Termination::Stalled;
             self.finish(problem, start, ws, started);
         }
+    }
+}
+
+#[cfg(test)]
+mod brief_tests {
+    use super::*;
+    use crate::terms::GoalError;
+
+    /// The one-line summary leads with the outcome (issue 15: a met solve read "no decreasing
+    /// step found after 12 iterations"), judged by the default success tolerances.
+    #[test]
+    fn brief_leads_with_the_outcome() {
+        let mut r = SolveReport { termination: Termination::Stalled, iterations: 12, ..Default::default() };
+        r.goal_errors = vec![GoalError { position: 3e-6, rotation: 1e-5 }];
+        assert!(r.brief().starts_with("goals met: errors 3.00e-6 m"), "{}", r.brief());
+        r.goal_errors[0].position = 2e-4;
+        assert!(r.brief().starts_with("goals not met"), "{}", r.brief());
+        r.goal_errors[0].position = f64::NAN;
+        assert!(r.brief().starts_with("goals not met"), "a NaN error is not met: {}", r.brief());
+        r.goal_errors.clear();
+        assert!(r.brief().starts_with("no goals"), "{}", r.brief());
     }
 }

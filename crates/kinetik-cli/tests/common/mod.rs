@@ -175,3 +175,10 @@ pub fn listing(dir: &Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// The joint names of `kinetik joints --format csv` output (column `name`), in order.
+pub fn joint_names(csv_text: &str) -> Vec<String> {
+    let mut lines = csv_text.lines();
+    assert_eq!(lines.next(), Some("column,name,type,lower,upper,unit,parent,child"), "{csv_text}");
+    lines.map(|l| l.split(',').nth(1).expect("a name field").to_owned()).collect()
+}

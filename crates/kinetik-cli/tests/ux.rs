@@ -1,0 +1,91 @@
+//! What a new user meets (issue 15, the parts done so far): `-` for stdin and stdout, numbers in
+//! their shortest round-trip form, and the joints table (in reference.rs).
+
+mod common;
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+use kinetik::kinematics::link_pose;
+
+fn run_with_stdin(args: &[&str], input: &str) -> std::process::Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kinetik"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// `--targets -` reads stdin and `--out -` writes the rows to stdout, the summary to stderr; the
+/// rows equal those of a run on files.
+#[test]
+fn dash_means_stdin_and_stdout() {
+    let d = tempfile::tempdir().unwrap();
+    let targets = "x,y,z,qw,qx,qy,qz\n0.088,0,0.926,0,1,0,0\n0.3,0.1,0.5,0,1,0,0\n";
+    let out = run_with_stdin(&["solve", "--rig", "panda", "--targets", "-", "--out", "-"], targets);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = String::from_utf8(out.stdout).unwrap();
+    assert!(rows.starts_with("row,success,"), "{rows}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("2 targets"));
+    let t = d.path().join("t.csv");
+    std::fs::write(&t, targets).unwrap();
+    let o = d.path().join("o.csv");
+    common::kinetik_ok(["solve", "--rig", "panda", "--targets", t.to_str().unwrap(), "--out", o.to_str().unwrap()]);
+    let strip = |s: &str| {
+        s.lines()
+            .map(|l| l.split(',').enumerate().filter(|(i, _)| *i != 5).map(|(_, f)| f).collect::<Vec<_>>().join(","))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        strip(&rows),
+        strip(&std::fs::read_to_string(&o).unwrap()),
+        "stdin/stdout and files differ (solve_ns aside)"
+    );
+    // Standard input is read once: two inputs cannot both be `-`.
+    let out = run_with_stdin(&["solve", "--rig", "panda", "--targets", "-", "--init", "-", "--out", "-"], targets);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("standard input"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // No file named `-` appears.
+    assert!(!std::path::Path::new("-").exists() && !d.path().join("-").exists());
+}
+
+/// Every number is written in the shortest form that reads back to the same f64 (ryu), so
+/// parsing the text gives the library's own FK bit for bit, and tiny values are in exponent form
+/// (`2.220446049250313e-16`, not 0.000000000000000222…).
+#[test]
+fn numbers_round_trip_bit_for_bit_in_shortest_form() {
+    let rig = kinetik::rigs::panda();
+    let tip = rig.link_id(kinetik::rigs::TIP).unwrap();
+    let qs = common::random_configs(&rig, 50, 9, 1e-3);
+    let mut text = String::from("q0,q1,q2,q3,q4,q5,q6\n");
+    for q in &qs {
+        text += &(q.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(",") + "\n");
+    }
+    text += "0.1,0,0,-1,0,1,0\n"; // joint 3 at 0: some orientation entries are rounding-sized
+    let mut all = qs.clone();
+    all.push(vec![0.1, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0]);
+    let out = run_with_stdin(&["fk", "--rig", "panda", "--configs", "-", "--out", "-"], &text);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = String::from_utf8(out.stdout).unwrap();
+    let mut saw_exponent = false;
+    for (line, q) in rows.lines().skip(1).zip(&all) {
+        let x = link_pose(&rig, tip, q).unwrap();
+        let (t, r) = (x.translation.vector, x.rotation.quaternion());
+        let want = [t.x, t.y, t.z, r.w, r.i, r.j, r.k];
+        for (field, w) in line.split(',').zip(want) {
+            let v: f64 = field.parse().unwrap();
+            assert_eq!(v.to_bits(), w.to_bits(), "`{field}` is not {w:?}");
+            assert!(field.len() <= 24, "`{field}` is not in shortest form");
+            saw_exponent |= field.contains('e');
+        }
+    }
+    assert!(saw_exponent, "no value needed the exponent form: {rows}");
+}
