@@ -97,7 +97,7 @@ fn cases(args: &CompareArgs) -> Result<Vec<Case>, CliError> {
         } else {
             vec![(rig.link_id(rigs::TIP)?, true)]
         };
-        Ok(Case::new(name.to_owned(), rig, goals, args.targets, args.seed))
+        Ok(Case::new(name.to_owned(), rig, goals, args.count, args.seed))
     };
     if let Some(path) = &args.urdf {
         let rig_args =
@@ -105,7 +105,7 @@ fn cases(args: &CompareArgs) -> Result<Vec<Case>, CliError> {
         let loaded = source::load(&rig_args, true)?;
         let tip = loaded.tips[0].1;
         let name = path.file_stem().map_or("urdf".into(), |s| s.to_string_lossy().into_owned());
-        return Ok(vec![Case::new(name, loaded.rig, vec![(tip, true)], args.targets, args.seed)]);
+        return Ok(vec![Case::new(name, loaded.rig, vec![(tip, true)], args.count, args.seed)]);
     }
     match &args.rig {
         Some(name) => Ok(vec![one(name)?]),
@@ -132,8 +132,13 @@ const MAX_TARGETS: usize = 1_000_000;
 
 /// `kinetik compare`.
 pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
-    if args.targets == 0 || args.targets > MAX_TARGETS {
-        return Err(CliError::input(format!("--targets must be between 1 and {MAX_TARGETS}, got {}", args.targets)));
+    if let Some(t) = &args.targets {
+        return Err(CliError::input(format!(
+            "compare takes --count N, the number of targets per rig (--targets {t}: in solve, --targets names a CSV file)"
+        )));
+    }
+    if args.count == 0 || args.count > MAX_TARGETS {
+        return Err(CliError::input(format!("--count must be between 1 and {MAX_TARGETS}, got {}", args.count)));
     }
     let kinds: Vec<SolverKind> = if args.solvers.is_empty() {
         SolverKind::available().collect()
@@ -156,7 +161,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
         }
     }
     let restarts = RestartOptions { max_restarts: args.restarts, ..Default::default() };
-    let total = cases.len() * kinds.len() * (args.targets + args.targets.min(PLOT_TARGETS));
+    let total = cases.len() * kinds.len() * (args.count + args.count.min(PLOT_TARGETS));
     let progress = Progress::new(total as u64);
     let mut all = Vec::new();
     for case in &cases {
@@ -169,7 +174,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
     progress.finish();
     crate::say!(
         "{} targets per rig (seed {}), from the zero pose, library defaults, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits",
-        args.targets,
+        args.count,
         args.seed,
         args.restarts
     );

@@ -86,6 +86,8 @@ struct Cli {
 enum Cmd {
     /// List the built-in rigs (name, DOF, links).
     Rigs,
+    /// List the solvers (name, what it is good for), one a line, for --solver and --solvers.
+    Solvers,
     /// The joints behind the columns q0..q{n-1}, in order: name, type, limits (with units), and
     /// the link each joint moves (parent → child).
     #[command(allow_negative_numbers = true)]
@@ -204,7 +206,9 @@ pub(crate) struct SolveArgs {
     /// The prior's weight (cost units).
     #[arg(long, default_value_t = 1e-3, requires = "prior", allow_hyphen_values = true)]
     pub(crate) prior_weight: f64,
-    /// Solver name (see `kinetik compare --help` for the list).
+    /// Solver: lm (Levenberg-Marquardt, the default), gauss-newton, ccd (cyclic coordinate
+    /// descent), minpack-lm, argmin-gauss-newton, argmin-lbfgs; `kinetik solvers` says what each
+    /// is good for.
     #[arg(long, default_value = "lm")]
     pub(crate) solver: String,
     /// Goal type.
@@ -253,9 +257,12 @@ pub(crate) struct CompareArgs {
     /// Comma-separated solver names (default: every compiled-in solver).
     #[arg(long, value_delimiter = ',')]
     pub(crate) solvers: Vec<String>,
-    /// Targets per rig.
+    /// Targets per rig (a count: `solve --targets` names a file).
     #[arg(long, default_value_t = 200)]
-    pub(crate) targets: usize,
+    pub(crate) count: usize,
+    /// Not a flag of `compare`: refused with a pointer to --count.
+    #[arg(long, hide = true)]
+    pub(crate) targets: Option<String>,
     /// Seed of the targets.
     #[arg(long, default_value_t = 2026)]
     pub(crate) seed: u64,
@@ -269,6 +276,13 @@ pub(crate) struct CompareArgs {
 
 fn run(cli: Cli) -> Result<(), CliError> {
     match cli.cmd {
+        Cmd::Solvers => {
+            for (name, what) in SOLVERS {
+                let built = name.parse::<kinetik::SolverKind>().is_ok_and(|k| k.is_available());
+                say!("{name:<20} {what}{}", if built { "" } else { " (not compiled in)" });
+            }
+            Ok(())
+        }
         Cmd::Rigs => {
             say!("{:<10} {:>4} {:>6}", "rig", "dof", "links");
             for name in kinetik::rigs::BUILTIN_NAMES {
@@ -369,6 +383,16 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Cmd::Compare(args) => compare::compare(&args),
     }
 }
+
+/// The solvers and what each is good for (the `solvers` command and the --solver help).
+const SOLVERS: [(&str, &str); 6] = [
+    ("lm", "Levenberg-Marquardt: the default; robust from far starts and at singular poses"),
+    ("gauss-newton", "Gauss-Newton: undamped, fastest near a solution, fragile far from one"),
+    ("ccd", "cyclic coordinate descent: cheap O(1) substeps, best for position goals on chains"),
+    ("minpack-lm", "the levenberg-marquardt crate (MINPACK's LM), for comparison"),
+    ("argmin-gauss-newton", "argmin's Gauss-Newton with line search, for comparison"),
+    ("argmin-lbfgs", "argmin's L-BFGS on the cost, for comparison"),
+];
 
 /// A CSV field, quoted where it holds a separator, quote or line break.
 fn csv_field(f: &str) -> String {

@@ -62,12 +62,12 @@ pub(crate) struct RetargetArgs {
     pub(crate) bvh: PathBuf,
     /// End-effectors to pin: BVH joint names or End Site links (`<joint>_end`), comma-separated
     /// or repeated.
-    #[arg(long, value_name = "LINK[,LINK...]", value_delimiter = ',', required = true)]
+    #[arg(long = "tip", visible_alias = "pin", value_name = "LINK[,LINK...]", value_delimiter = ',', required = true)]
     pub(crate) pin: Vec<String>,
     /// The output clip (same hierarchy, same frame count).
     #[arg(long, value_name = "OUT.bvh")]
     pub(crate) out: PathBuf,
-    /// Solver name (see `kinetik compare --help` for the list).
+    /// Solver (see `kinetik solvers`).
     #[arg(long, default_value = "lm")]
     pub(crate) solver: String,
     /// Lock a pin while it touches the floor (low and slow) at the position where the contact

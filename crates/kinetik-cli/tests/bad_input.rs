@@ -166,9 +166,9 @@ fn unknown_names() {
     // compare: nothing drawn, not even the plot folder.
     let plots = f.s("plots");
     for (args, name) in [
-        (vec!["compare", "--rig", "no-such-rig", "--targets", "2", "--plot", &plots], "no-such-rig"),
+        (vec!["compare", "--rig", "no-such-rig", "--count", "2", "--plot", &plots], "no-such-rig"),
         (
-            vec!["compare", "--rig", "two-limb", "--solvers", "lm,no-such-solver", "--targets", "2", "--plot", &plots],
+            vec!["compare", "--rig", "two-limb", "--solvers", "lm,no-such-solver", "--count", "2", "--plot", &plots],
             "no-such-solver",
         ),
     ] {

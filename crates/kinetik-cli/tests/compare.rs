@@ -14,7 +14,7 @@ fn compare_two_limb_writes_table_and_plots() {
         "compare",
         "--rig",
         "two-limb",
-        "--targets",
+        "--count",
         "5",
         "--restarts",
         "2",
@@ -60,7 +60,7 @@ fn compare_two_limb_writes_table_and_plots() {
 fn compare_plots_into_kinetik_compare_by_default() {
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_kinetik"))
-        .args(["compare", "--rig", "two-limb", "--targets", "2", "--restarts", "0", "--solvers", "lm"])
+        .args(["compare", "--rig", "two-limb", "--count", "2", "--restarts", "0", "--solvers", "lm"])
         .current_dir(dir.path())
         .output()
         .unwrap();
@@ -80,7 +80,7 @@ fn compare_a_urdf_chain() {
         urdf.to_str().unwrap(),
         "--tip",
         "panda_link8",
-        "--targets",
+        "--count",
         "3",
         "--restarts",
         "1",

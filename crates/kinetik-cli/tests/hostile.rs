@@ -512,7 +512,7 @@ fn second_pass_regressions() {
             &s(&urdf),
             "--tip",
             "panda_link8",
-            "--targets",
+            "--count",
             "3",
             "--solvers",
             "lm",
@@ -523,11 +523,8 @@ fn second_pass_regressions() {
         &["same file as --urdf"],
     );
     assert_eq!(std::fs::read(&urdf).unwrap(), before);
-    // A huge `compare --targets` overflowed or aborted.
-    usage_fails(
-        &["compare", "--rig", "two-limb", "--targets", "18446744073709551615"].map(String::from),
-        &["--targets"],
-    );
+    // A huge `compare --targets` (now `--count`) overflowed or aborted.
+    usage_fails(&["compare", "--rig", "two-limb", "--count", "18446744073709551615"].map(String::from), &["--count"]);
     // A closed stdout panicked (exit 101, a backtrace): now exit 141, quietly.
     let mut child = Command::new(env!("CARGO_BIN_EXE_kinetik"))
         .arg("rigs")

@@ -89,3 +89,52 @@ fn numbers_round_trip_bit_for_bit_in_shortest_form() {
     }
     assert!(saw_exponent, "no value needed the exponent form: {rows}");
 }
+
+/// Flags mean one thing everywhere (issue 15): `compare` counts with `--count` (and says so when
+/// given `--targets`, which names a file in `solve`), `retarget` takes `--tip` as the other
+/// commands do (`--pin` stays an alias), and `kinetik solvers` lists every solver.
+#[test]
+fn flags_mean_one_thing() {
+    let out = common::kinetik(["compare", "--rig", "two-limb", "--targets", "5"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--count") && err.lines().count() == 1, "{err}");
+    let listed = common::kinetik_ok(["solvers"]);
+    for k in kinetik::SolverKind::ALL {
+        assert!(listed.lines().any(|l| l.starts_with(k.name())), "{} missing from:\n{listed}", k.name());
+    }
+    let help = String::from_utf8(common::kinetik(["solve", "--help"]).stdout).unwrap();
+    assert!(help.contains("gauss-newton") && help.contains("kinetik solvers"), "{help}");
+    let help = String::from_utf8(common::kinetik(["retarget", "--help"]).stdout).unwrap();
+    assert!(help.contains("--tip") && help.contains("pin"), "{help}");
+}
+
+/// Every command of the README's `kinetik` block runs as pasted (issue 15: the prior example
+/// read the fk output, and the files it named did not exist), on the inputs in `examples/`,
+/// copied to a temporary folder so the outputs land there.
+#[test]
+fn the_readme_commands_run_as_pasted() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let block = readme.split("## The `kinetik` command").nth(1).unwrap();
+    let block = block.split("```sh\n").nth(1).unwrap().split("```").next().unwrap();
+    let d = tempfile::tempdir().unwrap();
+    for e in std::fs::read_dir(root.join("examples")).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, d.path().join(p.file_name().unwrap())).unwrap(); // follows the links
+    }
+    let joined = block.replace("\\\n", " ");
+    let mut ran = 0;
+    for line in joined.lines() {
+        let cmd = line.split(" #").next().unwrap().trim();
+        if cmd.is_empty() || cmd.starts_with("cd ") {
+            continue;
+        }
+        let args: Vec<&str> = cmd.split_whitespace().collect();
+        assert_eq!(args[0], "kinetik", "{cmd}");
+        let out = Command::new(env!("CARGO_BIN_EXE_kinetik")).args(&args[1..]).current_dir(d.path()).output().unwrap();
+        assert!(out.status.success(), "`{cmd}` failed: {}", String::from_utf8_lossy(&out.stderr));
+        ran += 1;
+    }
+    assert!(ran >= 10, "only {ran} commands found in the README block");
+}

@@ -16,22 +16,7 @@
 //! `kinetik-lsq`, implement the solvers. It depends only on nalgebra and thiserror, and is
 //! usable alone.
 //!
-//! ```
-//! use kinetik_core::{rigs, Goal, Problem, Regularization};
-//! use nalgebra::Point3;
-//!
-//! let rig = rigs::two_limb(1.0, 0.7)?;
-//! let tip = rig.link_id(rigs::TIP)?;
-//! let mut problem = Problem::new(rig);
-//! problem.add_goal(Goal::position(tip, Point3::new(1.2, 0.5, 0.0)))?;
-//! problem.add_term(Regularization::toward_zero(2, 1e-6))?; // eq. 22
-//!
-//! let mut ws = problem.workspace(); // allocate once
-//! let f = problem.evaluate(&[0.3, 0.4], &mut ws, true)?; // r, J and f = ‖r‖², no allocation
-//! assert_eq!(ws.jacobian().shape(), (5, 2));
-//! assert!(f > 0.0);
-//! # Ok::<(), kinetik_core::Error>(())
-//! ```
+#![doc = include_str!("example.md")]
 
 pub mod check;
 pub mod driver;

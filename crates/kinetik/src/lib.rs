@@ -9,10 +9,10 @@
 //! | `lm` | native Levenberg-Marquardt ([`lm`]) | yes |
 //! | `gauss-newton` | native Gauss-Newton ([`gauss_newton`]) | yes |
 //! | `ccd` | Cyclic Coordinate Descent ([`ccd`]) | yes |
-//! | `minpack` | the `levenberg-marquardt` crate as a backend ([`backends`]) | no |
-//! | `argmin` | argmin's Gauss-Newton and L-BFGS as backends ([`backends`]) | no |
-//! | `urdf` | URDF files → rigs ([`urdf`]) | no |
-//! | `parallel` | batch solving over threads ([`batch`], std scoped threads) | no |
+//! | `minpack` | the `levenberg-marquardt` crate as a backend (`kinetik::backends`) | no |
+//! | `argmin` | argmin's Gauss-Newton and L-BFGS as backends (`kinetik::backends`) | no |
+//! | `urdf` | URDF files → rigs (`kinetik::urdf`) | no |
+//! | `parallel` | batch solving over threads (`kinetik::batch`, std scoped threads) | no |
 //!
 //! Programs that take the solver from configuration use [`SolverKind`]:
 //!

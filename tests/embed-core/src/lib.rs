@@ -69,3 +69,9 @@ impl Solver for GradientDescent {
         Ok(())
     }
 }
+
+/// kinetik-core's crate-level example (`crates/kinetik-core/src/example.md`), run here as a
+/// doctest of a crate that depends on kinetik-core alone, with no nalgebra of its own: the
+/// example compiles as a user of the core writes it (issue 15: it said `use nalgebra::…`).
+#[doc = include_str!("../../../crates/kinetik-core/src/example.md")]
+pub struct CoreExample;

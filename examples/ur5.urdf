@@ -1,0 +1,1 @@
+../crates/kinetik-urdf/tests/data/ur5.urdf
