@@ -120,8 +120,17 @@ struct Outcome {
     micros: Stats,
     iterations: f64,
     evaluations: f64,
-    /// Median cost after each iteration (index 0: the start), for the plot.
+    /// Median cost after each iteration (index 0: the start), for the plot, with the 10th and
+    /// 90th percentiles over the plotted targets.
     curve: Vec<f64>,
+    p10: Vec<f64>,
+    p90: Vec<f64>,
+    /// Time of every solve that met the tolerances (µs), sorted: the performance profile.
+    solved_micros: Vec<f64>,
+    /// Targets solved in all (the profile's denominator).
+    targets: usize,
+    /// Targets in the convergence plot.
+    plotted: usize,
 }
 
 /// Targets whose histories go into the convergence plot.
@@ -222,17 +231,23 @@ fn run_one(case: &Case, kind: SolverKind, restarts: &RestartOptions, progress: &
     let mut solver = kind.build(&config)?;
     let mut report = SolveReport::default();
     let (mut times, mut ok, mut iters, mut evals) = (Vec::with_capacity(case.targets.len()), 0, 0, 0);
+    let mut solved_micros = Vec::with_capacity(case.targets.len());
     for t in &case.targets {
         for (id, x) in ids.iter().zip(t) {
             problem.set_goal_target(*id, *x)?;
         }
         let t0 = Instant::now();
         solver.solve_into(&problem, &q0, &mut report)?;
-        times.push(t0.elapsed().as_secs_f64() * 1e6);
+        let us = t0.elapsed().as_secs_f64() * 1e6;
+        times.push(us);
         let met = case.goals.iter().zip(&report.goal_errors).all(|((_, pose), e)| {
             e.position < restarts.position_tolerance && (!pose || e.rotation < restarts.rotation_tolerance)
         });
-        ok += usize::from(met && problem.bounds().contains(&report.q, 0.0));
+        let met = met && problem.bounds().contains(&report.q, 0.0);
+        ok += usize::from(met);
+        if met {
+            solved_micros.push(us);
+        }
         iters += report.iterations;
         evals += report.residual_evaluations;
         progress.inc();
@@ -250,13 +265,18 @@ fn run_one(case: &Case, kind: SolverKind, restarts: &RestartOptions, progress: &
         per_target.push(std::iter::once(start).chain(report.history.iter().map(|h| h.cost)).collect());
         progress.inc();
     }
+    // A target that stopped holds its final cost for the later iterations.
     let len = per_target.iter().map(Vec::len).max().unwrap_or(1);
-    let curve = (0..len)
-        .map(|k| {
-            let v: Vec<f64> = per_target.iter().map(|c| c[k.min(c.len() - 1)]).collect();
-            Stats::of(&v).median
-        })
-        .collect();
+    let (mut curve, mut p10, mut p90) = (Vec::with_capacity(len), Vec::with_capacity(len), Vec::with_capacity(len));
+    for k in 0..len {
+        let mut v: Vec<f64> = per_target.iter().map(|c| c[k.min(c.len() - 1)]).collect();
+        v.sort_by(f64::total_cmp);
+        let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+        curve.push(at(0.5));
+        p10.push(at(0.1));
+        p90.push(at(0.9));
+    }
+    solved_micros.sort_by(f64::total_cmp);
     let n = case.targets.len() as f64;
     Ok(Outcome {
         solver: kind,
@@ -265,6 +285,11 @@ fn run_one(case: &Case, kind: SolverKind, restarts: &RestartOptions, progress: &
         iterations: iters as f64 / n,
         evaluations: evals as f64 / n,
         curve,
+        p10,
+        p90,
+        solved_micros,
+        targets: case.targets.len(),
+        plotted: per_target.len(),
     })
 }
 
@@ -276,7 +301,7 @@ fn plot(dir: &Path, case: &Case, outcomes: &[Outcome], inputs: &[Input<'_>]) -> 
     let svg_path = dir.join(format!("{}.svg", case.name));
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 560)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, PLOT_SIZE).into_drawing_area();
         draw(&root, case, outcomes)
             .map_err(|e| CliError::input(format!("{}: cannot draw: {e}", svg_path.display())))?;
         root.present().map_err(|e| CliError::input(format!("{}: cannot draw: {e}", svg_path.display())))?;
@@ -289,7 +314,7 @@ fn plot(dir: &Path, case: &Case, outcomes: &[Outcome], inputs: &[Input<'_>]) -> 
     let tmp = tempfile::Builder::new().prefix(".kinetik-").suffix(".png").tempfile_in(dir).map_err(|e| fail(&e))?;
     output::register(tmp.path());
     let drawn = (|| -> Result<Vec<u8>, String> {
-        let root = BitMapBackend::new(tmp.path(), (900, 560)).into_drawing_area();
+        let root = BitMapBackend::new(tmp.path(), PLOT_SIZE).into_drawing_area();
         draw(&root, case, outcomes).map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
         drop(root);
@@ -306,46 +331,116 @@ fn write_bytes(path: &Path, bytes: &[u8], inputs: &[Input<'_>]) -> Result<(), Cl
     o.finish()
 }
 
+/// Width and height of a plot: two panels and the legend strip.
+const PLOT_SIZE: (u32, u32) = (1320, 540);
+
+/// A fixed colour per solver, whatever `--solvers` selects (no yellow: it is faint on white).
+fn solver_color(kind: SolverKind) -> RGBColor {
+    match kind.name() {
+        "lm" => RGBColor(31, 119, 180),
+        "gauss-newton" => RGBColor(214, 39, 40),
+        "ccd" => RGBColor(44, 160, 44),
+        "minpack-lm" => RGBColor(148, 103, 189),
+        "argmin-gauss-newton" => RGBColor(140, 86, 75),
+        _ => RGBColor(227, 119, 194),
+    }
+}
+
+/// Two panels and a legend: the convergence (median cost per iteration with its 10–90 % band,
+/// log iteration axis so CCD's hundreds of sweeps do not squeeze the others) and the
+/// performance profile (share of all targets solved within a time per solve, log time axis:
+/// the plot solver benchmarks are read by). Axis ranges follow the data.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     case: &Case,
     outcomes: &[Outcome],
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let max_iter = outcomes.iter().map(|o| o.curve.len()).max().unwrap_or(2).max(2) - 1;
+    let targets = outcomes.first().map_or(0, |o| o.targets);
+    let plotted = outcomes.first().map_or(0, |o| o.plotted);
+    let (title, body) = root.split_vertically(40);
+    title.titled(
+        &format!("{}: {}, {targets} targets from the zero pose (library defaults)", case.name, case.describe()),
+        ("sans-serif", 20),
+    )?;
+    let (panels, legend) = body.split_horizontally(PLOT_SIZE.0 - 230);
+    let (left, right) = panels.split_horizontally((PLOT_SIZE.0 - 230) / 2);
+
+    // Convergence: log10 cost against log10(iteration + 1).
     let lg = |c: f64| c.max(PLOT_FLOOR).log10();
-    let ymax = outcomes.iter().flat_map(|o| o.curve.iter()).map(|c| lg(*c)).fold(-30.0f64, f64::max).ceil() + 1.0;
-    let mut chart = ChartBuilder::on(root)
-        .caption(
-            format!(
-                "{}: median cost against iteration ({}, {} targets)",
-                case.name,
-                case.describe(),
-                PLOT_TARGETS.min(case.targets.len())
-            ),
-            ("sans-serif", 20),
-        )
-        .margin(12)
+    let all = || outcomes.iter().flat_map(|o| o.p10.iter().chain(&o.p90).chain(&o.curve)).map(|c| lg(*c));
+    let ymax = all().fold(f64::NEG_INFINITY, f64::max).ceil().max(-29.0) + 0.5;
+    let ymin = (all().fold(f64::INFINITY, f64::min).floor() - 0.5).min(ymax - 1.0);
+    let max_iter = outcomes.iter().map(|o| o.curve.len()).max().unwrap_or(2).max(2) as f64;
+    let mut chart = ChartBuilder::on(&left)
+        .caption(format!("convergence: median and 10–90 % of {plotted} targets"), ("sans-serif", 16))
+        .margin(10)
         .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0f64..max_iter as f64, lg(PLOT_FLOOR)..ymax)?;
-    chart.configure_mesh().x_desc("iteration").y_desc("log10 cost").label_style(("sans-serif", 14)).draw()?;
-    for (i, o) in outcomes.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                o.curve.iter().enumerate().map(|(k, c)| (k as f64, lg(*c))),
-                color.stroke_width(2),
-            ))?
-            .label(o.solver.name())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
-    }
+        .y_label_area_size(64)
+        .build_cartesian_2d((1f64..max_iter).log_scale(), ymin..ymax)?;
     chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
+        .configure_mesh()
+        .x_desc("iteration + 1 (log scale)")
+        .y_desc("log10 cost f = ‖r‖² (m², rad²)")
+        .label_style(("sans-serif", 13))
         .draw()?;
+    for o in outcomes {
+        let c = solver_color(o.solver);
+        let band: Vec<(f64, f64)> = o
+            .p90
+            .iter()
+            .enumerate()
+            .map(|(k, v)| (k as f64 + 1.0, lg(*v)))
+            .chain(o.p10.iter().enumerate().rev().map(|(k, v)| (k as f64 + 1.0, lg(*v))))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.15).filled())))?;
+        chart.draw_series(LineSeries::new(
+            o.curve.iter().enumerate().map(|(k, v)| (k as f64 + 1.0, lg(*v))),
+            c.stroke_width(2),
+        ))?;
+    }
+
+    // Performance profile: the share of all targets solved within t µs.
+    let tmin = outcomes.iter().filter_map(|o| o.solved_micros.first()).fold(f64::INFINITY, |a, b| a.min(*b));
+    let tmax = outcomes.iter().filter_map(|o| o.solved_micros.last()).fold(0.0f64, |a, b| a.max(*b));
+    let (tmin, tmax) = if tmin.is_finite() && tmax > 0.0 { (tmin * 0.8, tmax * 1.25) } else { (1.0, 10.0) };
+    let mut chart = ChartBuilder::on(&right)
+        .caption("performance profile: targets solved within a time", ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(56)
+        .build_cartesian_2d((tmin..tmax).log_scale(), 0f64..100.0)?;
+    chart
+        .configure_mesh()
+        .x_desc("time per solve, µs (log scale)")
+        .y_desc("solved, % of all targets")
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    for o in outcomes {
+        let c = solver_color(o.solver);
+        let n = o.targets.max(1) as f64;
+        let steps = std::iter::once((tmin, 0.0)).chain(
+            o.solved_micros
+                .iter()
+                .enumerate()
+                .flat_map(|(i, t)| [(*t, 100.0 * i as f64 / n), (*t, 100.0 * (i + 1) as f64 / n)]),
+        );
+        let last = 100.0 * o.solved_micros.len() as f64 / n;
+        chart.draw_series(LineSeries::new(steps.chain(std::iter::once((tmax, last))), c.stroke_width(2)))?;
+    }
+
+    // The legend, outside both panels: colour, solver, success.
+    legend.fill(&WHITE)?;
+    for (i, o) in outcomes.iter().enumerate() {
+        let y = 60 + 26 * i as i32;
+        let c = solver_color(o.solver);
+        legend.draw(&PathElement::new(vec![(8, y), (34, y)], c.stroke_width(3)))?;
+        legend.draw(&Text::new(
+            format!("{} {:.1} %", o.solver.name(), 100.0 * o.success),
+            (40, y - 8),
+            ("sans-serif", 14).into_font(),
+        ))?;
+    }
     Ok(())
 }
 
@@ -357,31 +452,46 @@ fn register_font() {
     });
 }
 
-/// A progress bar that stays hidden for the first second, so short runs print nothing extra.
+/// Progress of the comparison: on a terminal a bar that stays hidden for the first second (so
+/// short runs print nothing extra); off a terminal a line every few seconds
+/// ([`crate::progress::Ticker`]); nothing with `--quiet`.
 struct Progress {
-    bar: ProgressBar,
+    bar: Option<ProgressBar>,
+    ticker: std::cell::RefCell<crate::progress::Ticker>,
     started: Instant,
     shown: std::cell::Cell<bool>,
 }
 
 impl Progress {
     fn new(total: u64) -> Self {
-        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} solves, {eta} left") {
-            bar.set_style(style);
-        }
-        Progress { bar, started: Instant::now(), shown: std::cell::Cell::new(false) }
+        use std::io::IsTerminal;
+        let bar = (std::io::stderr().is_terminal() && !crate::progress::quiet()).then(|| {
+            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden());
+            if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} solves, {eta} left") {
+                bar.set_style(style);
+            }
+            bar
+        });
+        let ticker = std::cell::RefCell::new(crate::progress::Ticker::new("solves", Some(total)));
+        Progress { bar, ticker, started: Instant::now(), shown: std::cell::Cell::new(false) }
     }
 
     fn inc(&self) {
-        self.bar.inc(1);
-        if !self.shown.get() && self.started.elapsed() > Duration::from_secs(1) {
-            self.shown.set(true);
-            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        match &self.bar {
+            Some(bar) => {
+                bar.inc(1);
+                if !self.shown.get() && self.started.elapsed() > Duration::from_secs(1) {
+                    self.shown.set(true);
+                    bar.set_draw_target(ProgressDrawTarget::stderr());
+                }
+            }
+            None => self.ticker.borrow_mut().add(1),
         }
     }
 
     fn finish(&self) {
-        self.bar.finish_and_clear();
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
     }
 }

@@ -13,6 +13,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 mod compare;
 mod csvio;
 mod output;
+mod progress;
 mod retarget;
 mod solve;
 mod source;
@@ -80,6 +81,9 @@ impl From<kinetik::kinetik_core::Error> for CliError {
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
+    /// No progress output (off a terminal, a line every 5 s on stderr otherwise).
+    #[arg(long, global = true)]
+    quiet: bool,
 }
 
 #[derive(Subcommand)]
@@ -440,6 +444,7 @@ fn main() -> ExitCode {
         Err(e) => return usage_error(&e),
     };
     output::install_signal_cleanup();
+    progress::set_quiet(cli.quiet);
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

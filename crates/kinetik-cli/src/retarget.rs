@@ -234,7 +234,9 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
 
     let mut out = Vec::with_capacity(clip.len());
     let (mut max_err, mut total_ns) = (0.0f64, 0u128);
+    let mut ticker = crate::progress::Ticker::new("frames", Some(clip.len() as u64));
     for (f, q) in clip.iter().enumerate() {
+        ticker.add(1);
         tracker.problem_mut().set_regularization_reference(follow, q)?;
         for (p, g) in goals.iter().enumerate() {
             tracker.set_target(*g, Isometry3::translation(targets[f][p].x, targets[f][p].y, targets[f][p].z))?;

@@ -410,6 +410,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     };
     let (mut times, mut solved, mut index) = (Vec::new(), 0usize, 0usize);
     let mut st = make_state();
+    let mut ticker = crate::progress::Ticker::new("rows", None);
     // A track's first row is solved cold, and is where a jump is expected anyway: it runs past
     // the goal tolerance until the whole cost settles, so that the rest pull and eq. 23 do not
     // move the posture over the next frames instead (docs/benchmarks.md, "Tracking").
@@ -479,6 +480,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                 v.push(finite(*x)?);
             }
             out.row(&v)?;
+            ticker.add(1);
             times.push(r.solve_ns as f64 / 1000.0);
             solved += usize::from(r.success);
             index += 1;

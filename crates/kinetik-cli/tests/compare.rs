@@ -93,3 +93,36 @@ fn compare_a_urdf_chain() {
     // Named after the file.
     assert!(dir.path().join("panda.svg").is_file() && dir.path().join("panda.png").is_file());
 }
+
+/// The plot's legend sits in its own strip right of both panels (issue 15: it hid CCD's
+/// plateau): in the PNG, the strip holds the legend's entries (coloured marks at their rows) and
+/// nothing else, so no curve, band or axis reaches it and the legend covers no data.
+#[test]
+fn the_legend_is_outside_the_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let plots = dir.path().join("p");
+    let solvers = ["lm", "gauss-newton", "ccd"];
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_kinetik"))
+        .args(["compare", "--rig", "two-limb", "--count", "20", "--solvers", &solvers.join(","), "--plot"])
+        .arg(&plots)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let file = std::fs::File::open(plots.join("two-limb.png")).unwrap();
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file)).read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let (w, h, channels) = (info.width as usize, info.height as usize, info.color_type.samples());
+    let white = |x: usize, y: usize| buf[(y * w + x) * channels..][..3].iter().all(|&v| v > 245);
+    // The strip: the rightmost 230 px below the 40 px title (compare.rs, `draw`).
+    let legend_rows: Vec<usize> = (0..solvers.len()).map(|i| 40 + 60 + 26 * i).collect();
+    let near_entry = |y: usize| legend_rows.iter().any(|&r| y + 12 >= r && y <= r + 8);
+    for y in 40..h {
+        for x in (w - 230)..w {
+            assert!(white(x, y) || near_entry(y), "a non-legend pixel at ({x}, {y}) in the legend strip");
+        }
+    }
+    for &r in &legend_rows {
+        assert!(((w - 230)..(w - 190)).any(|x| !white(x, r)), "no legend mark at row {r}");
+    }
+}

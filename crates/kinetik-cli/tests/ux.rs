@@ -138,3 +138,26 @@ fn the_readme_commands_run_as_pasted() {
     }
     assert!(ran >= 10, "only {ran} commands found in the README block");
 }
+
+/// Off a terminal a run reports progress on stderr every few seconds (issue 15: piped runs were
+/// silent throughout); `--quiet` silences it. The period is shortened here to 0 s.
+#[test]
+fn piped_runs_report_progress_unless_quiet() {
+    let d = tempfile::tempdir().unwrap();
+    let t = d.path().join("t.csv");
+    std::fs::write(&t, "x,y,z,qw,qx,qy,qz\n0.088,0,0.926,0,1,0,0\n0.3,0.1,0.5,0,1,0,0\n").unwrap();
+    let o = d.path().join("o.csv");
+    let run = |quiet: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_kinetik"));
+        c.args(["solve", "--rig", "panda", "--targets", t.to_str().unwrap(), "--out", o.to_str().unwrap()]);
+        if quiet {
+            c.arg("--quiet");
+        }
+        let out = c.env("KINETIK_PROGRESS_SECS", "0").stderr(Stdio::piped()).output().unwrap();
+        assert!(out.status.success());
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let loud = run(false);
+    assert!(loud.lines().any(|l| l.starts_with("kinetik: ") && l.contains(" rows, ")), "{loud}");
+    assert_eq!(run(true), "", "--quiet printed progress");
+}
