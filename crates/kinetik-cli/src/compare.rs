@@ -218,7 +218,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
     for (case, outcomes) in &all {
         plot(&args.plot, case, outcomes, &inputs)?;
     }
-    crate::say!("convergence plots: {}", args.plot.join("<rig>.{svg,png}").display());
+    crate::say!("plots (convergence, performance profile): {}", args.plot.join("<rig>.{svg,png}").display());
     Ok(())
 }
 
@@ -382,6 +382,10 @@ fn draw<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("iteration + 1 (log scale)")
         .y_desc("log10 cost f = ‖r‖² (m², rad²)")
+        .x_labels(8)
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .light_line_style(WHITE)
         .label_style(("sans-serif", 13))
         .draw()?;
     for o in outcomes {
@@ -414,6 +418,10 @@ fn draw<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("time per solve, µs (log scale)")
         .y_desc("solved, % of all targets")
+        .x_labels(8)
+        .x_label_formatter(&|x| if *x >= 1.0 { format!("{x:.0}") } else { format!("{x:.2}") })
+        .y_label_formatter(&|y| format!("{y:.0}"))
+        .light_line_style(WHITE)
         .label_style(("sans-serif", 13))
         .draw()?;
     for o in outcomes {

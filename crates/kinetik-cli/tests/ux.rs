@@ -161,3 +161,17 @@ fn piped_runs_report_progress_unless_quiet() {
     assert!(loud.lines().any(|l| l.starts_with("kinetik: ") && l.contains(" rows, ")), "{loud}");
     assert_eq!(run(true), "", "--quiet printed progress");
 }
+
+/// `compare --plot` naming a file, not a folder, fails before the comparison runs (issue 15: it
+/// failed only after the whole run): exit 2, one line, and no table on stdout.
+#[test]
+fn compare_checks_its_plot_folder_before_the_work() {
+    let d = tempfile::tempdir().unwrap();
+    let file = d.path().join("plots");
+    std::fs::write(&file, "a file").unwrap();
+    let out = common::kinetik(["compare", "--rig", "panda", "--count", "200", "--plot", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
+    assert!(out.stdout.is_empty(), "the comparison ran first: {}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "a file");
+}
