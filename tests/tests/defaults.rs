@@ -193,23 +193,7 @@ fn tracking_the_humanoid_never_jumps_branches() {
     // may move a joint by more than three times the path's largest step (a jump to another
     // branch moves joints by about a radian: hundreds of times the path's 0.05 rad).
     let rig = rigs::humanoid();
-    let b = Problem::new(rig.clone()).bounds().clone();
-    let frames = 120;
-    let mut rng = SplitMix64::new(5);
-    let phase: Vec<f64> = (0..rig.dof()).map(|_| rng.uniform(0.0, std::f64::consts::TAU)).collect();
-    let path: Vec<Vec<f64>> = (0..frames)
-        .map(|k| {
-            let t = std::f64::consts::TAU * k as f64 / frames as f64;
-            (0..rig.dof())
-                .map(|i| {
-                    let (l, u) = kinetik::sampling::sampling_range(&b, i);
-                    0.5 * (l + u) + 0.3 * 0.5 * (u - l) * (t + phase[i]).sin()
-                })
-                .collect()
-        })
-        .collect();
-    let path_step =
-        path.windows(2).flat_map(|w| w[0].iter().zip(&w[1]).map(|(a, c)| (a - c).abs())).fold(0.0, f64::max);
+    let (path, path_step) = laps_path(&rig, 5, 120, 1);
     let p = humanoid_problem(&rig, &path[0]);
     let restarts = RestartOptions { order: RestartOrder::Near, ..Default::default() };
     let solver = SolverKind::Lm.build(&SolverConfig { restarts, options: None }).unwrap();

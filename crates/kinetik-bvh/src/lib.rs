@@ -129,7 +129,7 @@
 
 mod error;
 mod parse;
-mod quote;
+use kinetik_core::text as quote;
 mod write;
 
 use std::fmt;

@@ -21,24 +21,15 @@ pub const MAX_FIELDS: usize = 10_000;
 pub const QUOTE_CHARS: usize = 40;
 
 /// `s` as a message quotes it: whole if short, else its first [`QUOTE_CHARS`] characters and its
-/// length, so that a 10 MB field does not become a 10 MB error line.
+/// length, so that a 10 MB field does not become a 10 MB error line (the loaders' rule,
+/// `kinetik_core::text`).
 pub fn excerpt(s: &str) -> String {
-    if s.chars().count() <= QUOTE_CHARS {
-        s.to_owned()
-    } else {
-        let head: String = s.chars().take(QUOTE_CHARS).collect();
-        format!("{head}… ({} bytes)", s.len())
-    }
+    kinetik::kinetik_core::text::clip_to(s, QUOTE_CHARS, QUOTE_CHARS).into_owned()
 }
 
 /// A whole message cut to 400 characters (clap quotes the offending argument whole).
 pub fn excerpt_long(s: &str) -> String {
-    if s.chars().count() <= 10 * QUOTE_CHARS {
-        s.to_owned()
-    } else {
-        let head: String = s.chars().take(10 * QUOTE_CHARS).collect();
-        format!("{head}… ({} bytes)", s.len())
-    }
+    kinetik::kinetik_core::text::clip_to(s, 10 * QUOTE_CHARS, 10 * QUOTE_CHARS).into_owned()
 }
 
 /// A line over [`MAX_LINE_BYTES`], as an I/O error from [`Capped`].

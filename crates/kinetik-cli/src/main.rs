@@ -213,7 +213,7 @@ pub(crate) struct SolveArgs {
     /// Solver: lm (Levenberg-Marquardt, the default), gauss-newton, ccd (cyclic coordinate
     /// descent), minpack-lm, argmin-gauss-newton, argmin-lbfgs; `kinetik solvers` says what each
     /// is good for.
-    #[arg(long, default_value = "lm")]
+    #[arg(long, default_value = "lm", long_help = solver_help())]
     pub(crate) solver: String,
     /// Goal type.
     #[arg(long, value_enum, default_value = "pose")]
@@ -386,6 +386,15 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Cmd::Retarget(args) => retarget::retarget(&args),
         Cmd::Compare(args) => compare::compare(&args),
     }
+}
+
+/// `--solver`'s long help (`kinetik solve --help`): every solver and what it is good for.
+fn solver_help() -> String {
+    let mut h = String::from("The solver (`kinetik solvers` prints this list):");
+    for (name, what) in SOLVERS {
+        h.push_str(&format!("\n  {name:<20} {what}"));
+    }
+    h
 }
 
 /// The solvers and what each is good for (the `solvers` command and the --solver help).

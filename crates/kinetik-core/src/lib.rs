@@ -34,6 +34,7 @@ pub mod sampling;
 pub mod so3;
 mod solver;
 pub mod terms;
+pub mod text;
 pub mod tracker;
 
 pub use driver::StopRule;

@@ -49,20 +49,21 @@ impl Termination {
         )
     }
 
-    /// A human message.
+    /// Why the solve stopped, worded for a user (the line after the outcome in
+    /// [`SolveReport::brief`]).
     pub fn message(self) -> &'static str {
         match self {
             Termination::NotStarted => "not started",
-            Termination::CostTolerance => "cost below tolerance",
-            Termination::GoalTolerance => "every goal within the goal tolerance",
-            Termination::CostDecreaseTolerance => "relative cost decrease below tolerance",
-            Termination::StepTolerance => "step below tolerance",
-            Termination::GradientTolerance => "gradient below tolerance",
-            Termination::MaxIterations => "maximum iterations reached",
-            Termination::TimeBudget => "time budget used up",
-            Termination::Stalled => "no decreasing step found",
-            Termination::NumericalFailure => "non-finite value in evaluation",
-            Termination::Abandoned => "abandoned for a restart (cost stagnating above the tolerance)",
+            Termination::CostTolerance => "converged: the cost fell below its tolerance",
+            Termination::GoalTolerance => "every goal is within its tolerance",
+            Termination::CostDecreaseTolerance => "converged: the cost stopped decreasing",
+            Termination::StepTolerance => "converged: the steps became negligible",
+            Termination::GradientTolerance => "converged to a minimum: the gradient vanished",
+            Termination::MaxIterations => "the iteration cap was reached",
+            Termination::TimeBudget => "the time budget ran out",
+            Termination::Stalled => "no step lowered the cost any further (a minimum, or a singular pose)",
+            Termination::NumericalFailure => "a value became NaN or infinite",
+            Termination::Abandoned => "given up for a restart: the cost stopped improving above the tolerance",
         }
     }
 }

@@ -80,7 +80,7 @@
 //! - Loading is linear in the file size (a 10 000-joint chain loads in well under a second).
 
 mod error;
-mod quote;
+use kinetik_core::text as quote;
 mod xml;
 
 use std::collections::{HashMap, HashSet};
