@@ -112,7 +112,7 @@ pub enum BvhError {
         first_line: usize,
     },
     /// A joint or End Site body without `OFFSET`.
-    #[error("joint `{joint}`{at}: no OFFSET before the closing `}}`")]
+    #[error("joint `{j}`{at}: no OFFSET before the closing `}}`", j = clip(.joint))]
     MissingOffset {
         /// The joint (``End Site of `X` `` for an End Site).
         joint: String,
@@ -193,7 +193,8 @@ pub enum BvhError {
     },
     /// An error from kinetik-core while building the rig (e.g. a BVH joint whose name clashes
     /// with the base link or with a generated link name), with the BVH joint it concerns.
-    #[error("{element}{at}: {source}")]
+    // The core's message names the joint whole: cut it like every quoted input.
+    #[error("{element}{at}: {s}", s = kinetik_core::text::clip_to(&.source.to_string(), 300, 240))]
     Core {
         /// The element, e.g. ``joint `Hips` ``, or `hierarchy`.
         element: String,

@@ -230,3 +230,17 @@ fn long_tokens_are_cut_in_messages() {
     assert!(matches!(e, BvhError::DuplicateJoint { .. }), "{e:?}");
     assert!(e.to_string().contains(&format!("joint `{}… (100 bytes)`", "n".repeat(40))), "{e}");
 }
+
+/// Found by the libFuzzer BVH target in CI (2026-12-17): a joint whose name ran over a whole
+/// mangled line, closed without an OFFSET, was quoted whole by `MissingOffset` (a 1093-byte
+/// message). Every quoted name is now cut, core errors' messages too.
+#[test]
+fn a_long_joint_name_without_offset_is_cut_in_the_message() {
+    let name = format!("J{}", " 12.345678".repeat(200));
+    let text = format!(
+        "HIERARCHY\nROOT Hips\n{{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\nJOINT {name}\n{{\n}}\n}}\nMOTION\nFrames: 0\nFrame Time: 0.1\n"
+    );
+    let e = kinetik_bvh::parse_str(&text).unwrap_err().to_string();
+    assert!(e.contains("no OFFSET"), "{e}");
+    assert!(e.len() < 300, "a {}-byte message: {e}", e.len());
+}

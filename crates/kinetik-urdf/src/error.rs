@@ -237,7 +237,8 @@ pub enum UrdfError {
         at: At,
     },
     /// An error from kinetik-core while building the rig, with the URDF element it concerns.
-    #[error("{element}{at}: {source}")]
+    // The core's message names the joint whole: cut it like every quoted input.
+    #[error("{element}{at}: {s}", s = kinetik_core::text::clip_to(&.source.to_string(), 300, 240))]
     Core {
         /// The element, e.g. ``joint `x` ``, or `robot`.
         element: String,
