@@ -155,6 +155,15 @@ fn defaults_solve_ur5_poses_and_positions_from_the_zero_pose() {
 
 const HUMANOID_TIPS: [&str; 4] = ["left_hand", "right_hand", "left_toe", "right_toe"];
 
+/// Moves the tracker's four humanoid goals to the FK of `q` and solves the frame.
+fn humanoid_frame<'t, S: Solver>(tracker: &'t mut Tracker<S>, rig: &Rig, q: &[f64]) -> &'t SolveReport {
+    for (g, tip) in HUMANOID_TIPS.iter().enumerate() {
+        let link = rig.link_id(tip).unwrap();
+        tracker.set_target(kinetik::GoalId::from_index(g), link_pose(rig, link, q).unwrap()).unwrap();
+    }
+    tracker.step().unwrap()
+}
+
 /// The humanoid with pose goals on hands and feet at FK of `q`.
 fn humanoid_problem(rig: &Rig, q: &[f64]) -> Problem {
     let mut p = Problem::new(rig.clone());
@@ -200,11 +209,7 @@ fn tracking_the_humanoid_never_jumps_branches() {
     let mut tracker = Tracker::new(p, solver, &path[0], 1e-6).unwrap();
     let mut prev = path[0].clone();
     for (k, q) in path.iter().enumerate().skip(1) {
-        for (g, tip) in HUMANOID_TIPS.iter().enumerate() {
-            let link = rig.link_id(tip).unwrap();
-            tracker.set_target(kinetik::GoalId::from_index(g), link_pose(&rig, link, q).unwrap()).unwrap();
-        }
-        let r = tracker.step().unwrap();
+        let r = humanoid_frame(&mut tracker, &rig, q);
         assert!(r.goals_met(POS_TOL, ROT_TOL), "frame {k}: {}", r.brief());
         let dq = r.q.iter().zip(&prev).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
         assert!(
@@ -623,11 +628,7 @@ fn long_humanoid_tracks_do_not_drift_into_a_jump() {
     let mut tracker = SolverKind::Lm.tracker(humanoid_problem(&rig, &path[0]), &rig.zero_pose()).unwrap();
     let mut prev = rig.zero_pose();
     for (k, q) in path.iter().enumerate() {
-        for (g, tip) in HUMANOID_TIPS.iter().enumerate() {
-            let link = rig.link_id(tip).unwrap();
-            tracker.set_target(kinetik::GoalId::from_index(g), link_pose(&rig, link, q).unwrap()).unwrap();
-        }
-        let r = tracker.step().unwrap();
+        let r = humanoid_frame(&mut tracker, &rig, q);
         assert!(r.goals_met(POS_TOL, ROT_TOL), "frame {k}: {}", r.brief());
         let dq = r.q.iter().zip(&prev).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
         assert!(k < 30 || dq <= 3.0 * step, "frame {k}: a joint moved {dq:.3} rad; the path's step is {step:.4}");

@@ -277,15 +277,7 @@ impl NormalEquations {
             return false;
         }
         let ys = self.y.as_slice();
-        for c in 0..n {
-            self.step[c] = if self.pinned[c] {
-                self.pinned_step[c]
-            } else if self.active[c] {
-                0.0
-            } else {
-                dot(&js[c * m..(c + 1) * m], ys)
-            };
-        }
+        set_step(&mut self.step, &self.active, &self.pinned, &self.pinned_step, |c| dot(&js[c * m..(c + 1) * m], ys));
         true
     }
 
@@ -367,18 +359,12 @@ impl NormalEquations {
         if !cholesky_solve(&mut self.kw, &mut self.yw, rel_tol) {
             return false;
         }
-        let y = self.yw.as_slice();
-        for c in 0..n {
-            self.step[c] = if self.pinned[c] {
-                self.pinned_step[c]
-            } else if self.active[c] {
-                0.0
-            } else {
-                let col = &js[c * m..(c + 1) * m];
-                let gy: f64 = rows.iter().zip(y).map(|(&r, yv)| col[r] * yv).sum();
-                self.zw[c] - gy / (self.ediag[c] + lambda)
-            };
-        }
+        let (y, zw, ediag) = (self.yw.as_slice(), &self.zw, &self.ediag);
+        set_step(&mut self.step, &self.active, &self.pinned, &self.pinned_step, |c| {
+            let col = &js[c * m..(c + 1) * m];
+            let gy: f64 = rows.iter().zip(y).map(|(&r, yv)| col[r] * yv).sum();
+            zw[c] - gy / (ediag[c] + lambda)
+        });
         true
     }
 
@@ -412,6 +398,27 @@ impl NormalEquations {
     /// `gᵀs` (half the directional derivative of f along s).
     pub fn g_dot(&self, s: &[f64]) -> f64 {
         self.g.iter().zip(s).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// The step of a dual-form solve: pinned parameters move by their fixed step, active ones stay,
+/// free ones take `free(c)`.
+#[inline]
+fn set_step(
+    step: &mut DVector<f64>,
+    active: &[bool],
+    pinned: &[bool],
+    pinned_step: &[f64],
+    free: impl Fn(usize) -> f64,
+) {
+    for (c, s) in step.iter_mut().enumerate() {
+        *s = if pinned[c] {
+            pinned_step[c]
+        } else if active[c] {
+            0.0
+        } else {
+            free(c)
+        };
     }
 }
 
