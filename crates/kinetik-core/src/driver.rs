@@ -19,7 +19,7 @@ use std::time::Instant;
 use crate::error::Result;
 use crate::kinematics::{Kinematics, check_q};
 use crate::options::SolverOptions;
-use crate::problem::{Problem, Workspace};
+use crate::problem::{Mask, Problem, Workspace};
 use crate::report::{IterationRecord, SolveReport, Termination};
 use crate::restarts::{Stagnation, StagnationRule};
 use crate::solver::Attempt;
@@ -32,14 +32,14 @@ pub struct Counted<'a> {
     problem: &'a Problem,
     residuals: usize,
     jacobians: usize,
-    /// Evaluate the goals alone (the other blocks' rows zero): the goal-priority stage.
-    goals_only: bool,
+    /// Which blocks are evaluated (the others' rows zero): the driver's stages.
+    mask: Mask,
 }
 
 impl<'a> Counted<'a> {
     /// Counts from zero.
     pub fn new(problem: &'a Problem) -> Self {
-        Counted { problem, residuals: 0, jacobians: 0, goals_only: false }
+        Counted { problem, residuals: 0, jacobians: 0, mask: Mask::All }
     }
 
     /// The problem.
@@ -53,26 +53,32 @@ impl<'a> Counted<'a> {
         self.residuals += 1;
         self.jacobians += usize::from(with_jacobian);
         ws.kinematics.update_unchecked(self.problem.rig(), q);
-        self.problem.evaluate_terms_masked(q, ws, with_jacobian, self.goals_only)
+        self.problem.evaluate_terms_with(q, ws, with_jacobian, self.mask)
     }
 
     /// `r` (and `J`) from the frames already in `ws`, which must be those of `q` (no FK).
     pub fn evaluate_terms(&mut self, q: &[f64], ws: &mut Workspace, with_jacobian: bool) -> f64 {
         self.residuals += 1;
         self.jacobians += usize::from(with_jacobian);
-        self.problem.evaluate_terms_masked(q, ws, with_jacobian, self.goals_only)
+        self.problem.evaluate_terms_with(q, ws, with_jacobian, self.mask)
     }
 
     /// `J` at a point whose residual was evaluated (and counted) without it, from the frames in
     /// `ws` (no FK): counted as a Jacobian evaluation only.
     pub fn complete_jacobian(&mut self, q: &[f64], ws: &mut Workspace) {
         self.jacobians += 1;
-        self.problem.evaluate_terms_masked(q, ws, true, self.goals_only);
+        self.problem.evaluate_terms_with(q, ws, true, self.mask);
     }
 
-    /// Whether only the goals are evaluated (the goal-priority stage of [`drive`]).
+    /// Whether only the goals (and required terms) are evaluated: the goal-priority stage of
+    /// [`drive`].
     pub fn goals_only(&self) -> bool {
-        self.goals_only
+        self.mask == Mask::GoalsAndRequired
+    }
+
+    /// Which blocks are evaluated.
+    pub fn mask(&self) -> Mask {
+        self.mask
     }
 
     /// Counts `n` evaluations of f that a method made its own way (CCD's O(goals) substeps).
@@ -204,21 +210,63 @@ pub fn drive<M: Method + ?Sized>(
     let stop = StopRule::new(&options, attempt.started);
     // The goal test reads frames only, so it comes first: a start that already meets the goals
     // (a tracker's next frame) needs no Jacobian.
-    let goals_met = stop.goals_met(problem, &method.workspace().kinematics);
+    let goals_met = stop.goals_met(problem, method.q(), &method.workspace().kinematics);
     let mut counted = Counted::new(problem);
+    // Required terms (clearances) come last: the first stage runs without them to the goals,
+    // then the whole problem continues from there. Pushed off obstacles from the start, a
+    // solve stalls against them far from the goals; from the goals' solution the clearances
+    // only have to move the arm off them, or the attempt ends colliding and a restart tries
+    // another branch (docs/collision.md, "Solving").
+    let mut done = 0;
+    let mut initial = None;
+    if !goals_met && problem.has_required_terms() && method.honours_goals_only() {
+        report.q.clear();
+        report.q.extend_from_slice(method.q());
+        // The whole cost at θ₀, for the report (the frames it computes are θ₀'s, as before).
+        initial = Some(problem.evaluate_unchecked(&report.q, method.workspace_mut(), false));
+        counted.residuals += 1;
+        counted.mask = Mask::WithoutRequired;
+        let free_met = stop.goals_within(problem, &method.workspace().kinematics);
+        let fs = method.start_cost(&mut counted, !free_met);
+        if fs.is_finite() && fs > options.cost_tolerance && !free_met {
+            let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
+            let history = options.record_history.then_some(&mut report.history);
+            let mut driven =
+                Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem, required: false };
+            let (t, it, _) = iterate(&mut driven, fs, 0, &stop, &mut stagnation, history);
+            done = it;
+            if t == Termination::NumericalFailure {
+                let start = method.start_point();
+                start.clear();
+                start.extend_from_slice(q0);
+                problem.bounds().project(start);
+            } else {
+                report.q.clear();
+                report.q.extend_from_slice(method.q());
+                let start = method.start_point();
+                start.clear();
+                start.extend_from_slice(&report.q);
+            }
+            method.start_frames(problem);
+        }
+        counted.mask = Mask::All;
+    }
+    let goals_met = stop.goals_met(problem, method.q(), &method.workspace().kinematics);
     let f0 = method.start_cost(&mut counted, !goals_met);
-    report.initial_cost = f0;
+    report.initial_cost = initial.unwrap_or(f0);
     let (mut termination, mut iterations, mut f) = if !f0.is_finite() {
-        (Termination::NumericalFailure, 0, f0)
+        (Termination::NumericalFailure, done, f0)
     } else if f0 <= options.cost_tolerance {
-        (Termination::CostTolerance, 0, f0)
+        (Termination::CostTolerance, done, f0)
     } else if goals_met {
-        (Termination::GoalTolerance, 0, f0)
+        (Termination::GoalTolerance, done, f0)
+    } else if done >= options.max_iterations {
+        (Termination::MaxIterations, done, f0)
     } else {
         let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
         let history = options.record_history.then_some(&mut report.history);
-        let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
-        iterate(&mut driven, f0, 0, &stop, &mut stagnation, history)
+        let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem, required: true };
+        iterate(&mut driven, f0, done, &stop, &mut stagnation, history)
     };
     // The goal-priority stage: where the goal tolerance is set and the whole problem's minimum
     // misses it (a prior or regulariser pulling the goals off), continue from there on the
@@ -229,7 +277,7 @@ pub fn drive<M: Method + ?Sized>(
         && problem.goal_count() < problem.block_count()
         && iterations < options.max_iterations
         && !matches!(termination, Termination::GoalTolerance | Termination::NumericalFailure | Termination::TimeBudget)
-        && !stop.goals_met(problem, &method.workspace().kinematics);
+        && !stop.goals_met(problem, method.q(), &method.workspace().kinematics);
     if goal_stage {
         report.q.clear();
         report.q.extend_from_slice(method.q());
@@ -237,13 +285,13 @@ pub fn drive<M: Method + ?Sized>(
         start.clear();
         start.extend_from_slice(&report.q);
         method.start_frames(problem);
-        counted.goals_only = true;
+        counted.mask = Mask::GoalsAndRequired;
         let f1 = method.start_cost(&mut counted, true);
         // An attempt that stagnated because the secondary terms held the goals off gets here
         // too; one heading for a local minimum of the goals is abandoned again, as fast.
         let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
         let history = options.record_history.then_some(&mut report.history);
-        let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
+        let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem, required: true };
         // The stage shares the attempt's iteration cap: it continues the count.
         let (t, it, _) = iterate(&mut driven, f1, iterations, &stop, &mut stagnation, history);
         termination = t;
@@ -256,7 +304,7 @@ pub fn drive<M: Method + ?Sized>(
         // result is kept if it meets them (report.q keeps the stage's end meanwhile).
         let retry = iterations < options.max_iterations
             && !matches!(termination, Termination::NumericalFailure | Termination::TimeBudget)
-            && !stop.goals_met(problem, &method.workspace().kinematics);
+            && !stop.goals_met(problem, method.q(), &method.workspace().kinematics);
         if retry {
             let start = method.start_point();
             start.clear();
@@ -266,10 +314,11 @@ pub fn drive<M: Method + ?Sized>(
             let f2 = method.start_cost(&mut counted, true);
             let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
             let history = options.record_history.then_some(&mut report.history);
-            let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem };
+            let mut driven =
+                Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem, required: true };
             let (t, it, _) = iterate(&mut driven, f2, iterations, &stop, &mut stagnation, history);
             iterations = it;
-            if stop.goals_met(problem, &method.workspace().kinematics) {
+            if stop.goals_met(problem, method.q(), &method.workspace().kinematics) {
                 termination = t;
                 report.q.clear();
                 report.q.extend_from_slice(method.q());
@@ -299,6 +348,9 @@ struct Driven<'a, 'p, M: ?Sized> {
     counted: &'a mut Counted<'p>,
     stop: &'a StopRule<'a>,
     problem: &'p Problem,
+    /// Whether the goal test also needs the required terms' constraints (not in the stage
+    /// that runs without them).
+    required: bool,
 }
 
 impl<M: Method + ?Sized> Iterate for Driven<'_, '_, M> {
@@ -311,7 +363,12 @@ impl<M: Method + ?Sized> Iterate for Driven<'_, '_, M> {
     }
 
     fn goals_met(&self) -> bool {
-        self.stop.goals_met(self.problem, &self.method.workspace().kinematics)
+        let k = &self.method.workspace().kinematics;
+        if self.required {
+            self.stop.goals_met(self.problem, self.method.q(), k)
+        } else {
+            self.stop.goals_within(self.problem, k)
+        }
     }
 }
 
@@ -425,8 +482,17 @@ impl<'a> StopRule<'a> {
         None
     }
 
-    /// Whether `goal_tolerance` is set and every goal is within it, for the frames in `k`.
-    pub fn goals_met(&self, problem: &Problem, k: &Kinematics) -> bool {
+    /// Whether `goal_tolerance` is set, every goal is within it for the frames in `k` (of
+    /// `q`), and the required terms' constraints hold there ([`Problem::constraints_hold`],
+    /// tested only once the goals are met).
+    pub fn goals_met(&self, problem: &Problem, q: &[f64], k: &Kinematics) -> bool {
+        self.options.goal_tolerance.is_some_and(|t| problem.goals_within(k, t.position, t.rotation))
+            && problem.constraints_hold(q, k)
+    }
+
+    /// Whether `goal_tolerance` is set and every goal is within it for the frames in `k`,
+    /// whatever the required terms say.
+    pub fn goals_within(&self, problem: &Problem, k: &Kinematics) -> bool {
         self.options.goal_tolerance.is_some_and(|t| problem.goals_within(k, t.position, t.rotation))
     }
 

@@ -43,14 +43,14 @@ pub use kinematics::Kinematics;
 pub use location::At;
 pub use numeric::{LENGTH_LIMIT, MAX_DOF};
 pub use options::{GoalTolerance, SolverOptions, nonneg, positive};
-pub use problem::{Bounds, GoalId, Problem, RowStructure, TermId, Workspace};
-pub use report::{IterationRecord, SolveReport, Termination};
+pub use problem::{Bounds, GoalId, Mask, Problem, RowStructure, TermId, Workspace};
+pub use report::{ConstraintSlack, IterationRecord, SolveReport, Termination};
 pub use restarts::{DEFAULT_MAX_RESTARTS, RestartOptions, RestartOrder, Restarting, Stagnation, StagnationRule};
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
 pub use solver::{Abandon, Attempt, Solver, initial_point};
 pub use terms::{
     Constraint, ConstraintPenalty, EvalContext, GaussianPrior, Goal, GoalError, GoalKind, JointLimitPenalty,
-    OneSidedPenalty, PosePrior, Regularization, Side, Term,
+    OneSidedPenalty, PosePrior, Regularization, Side, Slack, Term,
 };
 pub use tracker::{TRACKING_REST_PULL, TRACKING_SMOOTHING, Tracker};
 

@@ -12,7 +12,7 @@ use nalgebra::{DMatrix, DVector, Isometry3};
 use crate::error::{Error, Result};
 use crate::kinematics::{Kinematics, check_q};
 use crate::rig::Rig;
-use crate::terms::{EvalContext, Goal, GoalError, Regularization, Term};
+use crate::terms::{EvalContext, Goal, GoalError, Regularization, Slack, Term};
 
 /// Id of a goal in a [`Problem`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -183,6 +183,20 @@ impl Workspace {
     }
 }
 
+/// Which blocks an evaluation keeps ([`Problem::evaluate_terms_with`]); the others' rows are
+/// zero. For the driver's stages (docs/design.md, "Defaults").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Mask {
+    /// Every block.
+    #[default]
+    All,
+    /// The goals and the [required](Term::required) terms: the goal-priority stage.
+    GoalsAndRequired,
+    /// Every block but the required terms: the first stage of a problem that has them, which
+    /// reaches the goals before the clearances push the solution off obstacles.
+    WithoutRequired,
+}
+
 /// The IK problem: a stateless stack of residual blocks over one rig, plus hard bounds.
 ///
 /// `f(θ) = ‖r(θ)‖²` (eq. 21) with `r` the blocks' residuals stacked in the order they were
@@ -196,6 +210,8 @@ pub struct Problem {
     offsets: Vec<usize>,
     goals: Vec<Goal>,
     goal_blocks: Vec<usize>,
+    /// Blocks whose term is [required](Term::required).
+    required: Vec<usize>,
     rows: usize,
     bounds: Bounds,
     structure: RowStructure,
@@ -212,6 +228,7 @@ impl Problem {
             offsets: Vec::new(),
             goals: Vec::new(),
             goal_blocks: Vec::new(),
+            required: Vec::new(),
             rows: 0,
             bounds,
             structure: RowStructure::default(),
@@ -372,6 +389,9 @@ impl Problem {
             return Ok(TermId(b));
         }
         self.push_rows(term.as_ref())?;
+        if term.required() {
+            self.required.push(self.blocks.len());
+        }
         self.blocks.push(Block::Term(term));
         Ok(TermId(self.blocks.len() - 1))
     }
@@ -441,10 +461,16 @@ impl Problem {
         self.evaluate_terms_masked(q, ws, with_jacobian, false)
     }
 
-    /// [`evaluate_terms_unchecked`](Self::evaluate_terms_unchecked), with every non-goal block's
-    /// rows set to zero when `goals_only`: the goals' own least-squares problem on the same
+    /// [`evaluate_terms_unchecked`](Self::evaluate_terms_unchecked), with every block's rows but
+    /// the goals' and the [required](Term::required) terms' set to zero when `goals_only`: the goals' own least-squares problem on the same
     /// workspace layout, for the driver's goal-priority stage (docs/design.md, "Defaults").
     pub fn evaluate_terms_masked(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool, goals_only: bool) -> f64 {
+        self.evaluate_terms_with(q, ws, with_jacobian, if goals_only { Mask::GoalsAndRequired } else { Mask::All })
+    }
+
+    /// [`evaluate_terms_unchecked`](Self::evaluate_terms_unchecked) with the blocks `mask`
+    /// leaves out set to zero (their rows, and their Jacobian rows).
+    pub fn evaluate_terms_with(&self, q: &[f64], ws: &mut Workspace, with_jacobian: bool, mask: Mask) -> f64 {
         let Workspace { kinematics, residual, jacobian, structure } = ws;
         let ctx = EvalContext { rig: &self.rig, q, kinematics };
         if with_jacobian {
@@ -470,7 +496,12 @@ impl Problem {
             let t = self.block_term(block);
             let dim = t.dim();
             let r = &mut residual.as_mut_slice()[off..off + dim];
-            if goals_only && matches!(block, Block::Term(_)) {
+            let masked = match (mask, block) {
+                (Mask::All, _) | (_, Block::Goal(_)) => false,
+                (Mask::GoalsAndRequired, Block::Term(t)) => !t.required(),
+                (Mask::WithoutRequired, Block::Term(t)) => t.required(),
+            };
+            if masked {
                 r.fill(0.0); // its Jacobian rows were zeroed above
                 continue;
             }
@@ -513,6 +544,34 @@ impl Problem {
     /// (no allocation).
     pub fn goals_within(&self, k: &Kinematics, position: f64, rotation: f64) -> bool {
         self.goals.iter().all(|g| g.is_within(&(k.frame(g.link()) * g.tool()), position, rotation))
+    }
+
+    /// Whether the problem has [required](Term::required) terms (collision clearances).
+    pub fn has_required_terms(&self) -> bool {
+        !self.required.is_empty()
+    }
+
+    /// The smallest [`Slack`] over the required terms at `q`, whose frames `k` holds, with the
+    /// block it belongs to; `None` without required terms. NaN is returned as the smallest.
+    pub fn slack(&self, q: &[f64], k: &Kinematics) -> Option<(usize, Slack)> {
+        let ctx = EvalContext { rig: &self.rig, q, kinematics: k };
+        let mut best: Option<(usize, Slack)> = None;
+        for &b in &self.required {
+            let Some(s) = self.block_term(&self.blocks[b]).slack(&ctx) else { continue };
+            // NaN sorts below every number, so a NaN slack is the one reported.
+            let below = |m: &Slack| !m.value.is_nan() && (s.value.is_nan() || s.value < m.value);
+            if best.as_ref().is_none_or(|(_, m)| below(m)) {
+                best = Some((b, s));
+            }
+        }
+        best
+    }
+
+    /// Whether every required term's constraints hold (slack ≥ 0) at `q` with frames `k`;
+    /// `true` without required terms.
+    pub fn constraints_hold(&self, q: &[f64], k: &Kinematics) -> bool {
+        let ctx = EvalContext { rig: &self.rig, q, kinematics: k };
+        self.required.iter().all(|&b| self.block_term(&self.blocks[b]).constraints_hold(&ctx))
     }
 
     /// Like [`goal_errors`](Self::goal_errors), from frames already computed for θ.

@@ -93,6 +93,23 @@ pub struct IterationRecord {
     pub accepted: bool,
 }
 
+/// The smallest slack of a solution's [required](crate::Term::required) terms, and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstraintSlack {
+    /// The block (in residual order, as [`Problem::term`]) whose slack it is.
+    pub block: usize,
+    /// The slack, `min C(θ)` (m for a clearance); negative when violated.
+    pub value: f64,
+    /// The term's index of the constraint (for a clearance term: its pair).
+    pub at: usize,
+}
+
+impl ConstraintSlack {
+    fn of(problem: &Problem, q: &[f64], ws: &Workspace) -> Option<Self> {
+        problem.slack(q, &ws.kinematics).map(|(block, s)| ConstraintSlack { block, value: s.value, at: s.at })
+    }
+}
+
 /// What a solve did, modelled on Ceres' `Solver::Summary`.
 ///
 /// Reuse one report across solves with [`Solver::solve_into`](crate::Solver::solve_into): its vectors keep their capacity,
@@ -121,6 +138,10 @@ pub struct SolveReport {
     pub q: Vec<f64>,
     /// Per-goal errors at θ, in goal order.
     pub goal_errors: Vec<GoalError>,
+    /// The smallest slack of the problem's [required](crate::Term::required) terms at θ (the
+    /// closest pair's clearance), `None` if it has none. A solve with a negative slack has not
+    /// succeeded, whatever its goal errors.
+    pub constraint: Option<ConstraintSlack>,
     /// Per-iteration records, if `record_history` was set.
     pub history: Vec<IterationRecord>,
 }
@@ -139,6 +160,7 @@ impl Default for SolveReport {
             elapsed: Duration::ZERO,
             q: Vec::new(),
             goal_errors: Vec::new(),
+            constraint: None,
             history: Vec::new(),
         }
     }
@@ -158,6 +180,7 @@ impl SolveReport {
         self.elapsed = Duration::ZERO;
         self.q.clear();
         self.goal_errors.clear();
+        self.constraint = None;
         self.history.clear();
     }
 
@@ -176,6 +199,17 @@ impl SolveReport {
         self.max_position_error() <= pos_tol && self.max_rotation_error() <= rot_tol
     }
 
+    /// Whether the constraints of the required terms hold (no slack below 0, none NaN); `true`
+    /// without required terms.
+    pub fn constraints_hold(&self) -> bool {
+        self.constraint.is_none_or(|c| c.value >= 0.0)
+    }
+
+    /// Success: every goal within the tolerances and every required constraint holding.
+    pub fn succeeded(&self, pos_tol: f64, rot_tol: f64) -> bool {
+        self.goals_met(pos_tol, rot_tol) && self.constraints_hold()
+    }
+
     /// One line, like Ceres' `BriefReport()`, leading with the outcome: whether the goals are
     /// met within the default success tolerances ([`RestartOptions`](crate::RestartOptions):
     /// 1e-4 m, 1e-3 rad), the largest errors, iterations, restarts and time; then the solver
@@ -184,13 +218,16 @@ impl SolveReport {
         let d = crate::RestartOptions::default();
         let outcome = if self.goal_errors.is_empty() {
             "no goals"
-        } else if self.goals_met(d.position_tolerance, d.rotation_tolerance) {
+        } else if !self.goals_met(d.position_tolerance, d.rotation_tolerance) {
+            "goals not met"
+        } else if self.constraints_hold() {
             "goals met"
         } else {
-            "goals not met"
+            "goals met but constraints violated"
         };
+        let slack = self.constraint.map_or_else(String::new, |c| format!("; smallest slack {:.2e}", c.value));
         format!(
-            "{outcome}: errors {:.2e} m, {:.2e} rad; {} iterations, {} restarts, {:?}; {} stopped: {} (cost {:.3e} -> {:.3e})",
+            "{outcome}: errors {:.2e} m, {:.2e} rad{slack}; {} iterations, {} restarts, {:?}; {} stopped: {} (cost {:.3e} -> {:.3e})",
             self.max_position_error(),
             self.max_rotation_error(),
             self.iterations,
@@ -236,6 +273,7 @@ impl SolveReport {
         self.final_cost = problem.evaluate_unchecked(q, ws, false);
         self.residual_evaluations += 1;
         problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
+        self.constraint = ConstraintSlack::of(problem, q, ws);
         self.elapsed = started.elapsed();
     }
 
@@ -246,6 +284,7 @@ impl SolveReport {
         self.q.extend_from_slice(q);
         self.final_cost = f;
         problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
+        self.constraint = ConstraintSlack::of(problem, q, ws);
         self.elapsed = started.elapsed();
     }
 

@@ -150,9 +150,10 @@ impl RestartOptions {
         Ok(())
     }
 
-    /// Whether a finished solve met the goal tolerances.
+    /// Whether a finished solve succeeded: it met the goal tolerances and its required
+    /// constraints hold ([`SolveReport::succeeded`]).
     pub fn is_success(&self, r: &SolveReport) -> bool {
-        r.goals_met(self.position_tolerance, self.rotation_tolerance)
+        r.succeeded(self.position_tolerance, self.rotation_tolerance)
     }
 }
 

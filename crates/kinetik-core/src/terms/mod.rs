@@ -37,6 +37,15 @@ pub struct EvalContext<'a> {
     pub kinematics: &'a Kinematics,
 }
 
+/// The smallest constraint value of a [required](Term::required) term, and where it is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slack {
+    /// `min C(θ)`: ≥ 0 when satisfied (a clearance in metres).
+    pub value: f64,
+    /// Which of the term's constraints it is (the term's own numbering, e.g. a pair of links).
+    pub at: usize,
+}
+
 /// A block of residuals over the joint vector, in the manner of a Ceres cost function.
 ///
 /// Implement it for custom objectives; the built-in blocks implement it too. Add any term with
@@ -64,6 +73,28 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
     /// its Jacobian: the other entries are zero and are not cleared between evaluations.
     fn diagonal(&self) -> bool {
         false
+    }
+    /// Whether the term is a requirement of success, such as a collision clearance: a solve
+    /// then succeeds only where [`slack`](Self::slack) is ≥ 0, the goal tolerance test waits
+    /// for it, and the driver's goal-priority stage keeps the term with the goals. Default
+    /// `false`: other terms only choose among the goals' solutions.
+    fn required(&self) -> bool {
+        false
+    }
+    /// For a [required](Self::required) term: the smallest value of its constraints
+    /// `C(θ) ≥ 0` at the point of `ctx`, computed from scratch (it runs only where the goals
+    /// are met, and once per finished attempt), with an index the term can name (for a
+    /// clearance: the pair of bodies). NaN counts as violated. Default `None`.
+    fn slack(&self, ctx: &EvalContext<'_>) -> Option<Slack> {
+        let _ = ctx;
+        None
+    }
+    /// Whether the constraints hold at the point of `ctx`: [`slack`](Self::slack) ≥ 0 (or
+    /// none). The driver's goal test calls it at every iteration that meets the goals; a term
+    /// can answer it more cheaply than it finds the smallest slack (any violated constraint
+    /// settles it).
+    fn constraints_hold(&self, ctx: &EvalContext<'_>) -> bool {
+        self.slack(ctx).is_none_or(|s| s.value >= 0.0)
     }
     /// Writes all `dim()` residuals into `residual` and, if asked, the `dim() × n` Jacobian into
     /// `jacobian`, which the caller has zeroed (for a [diagonal](Self::diagonal) term: whose

@@ -1,0 +1,151 @@
+//! Required terms (`Term::required`, the mechanism collision clearances use): success needs
+//! their slack ≥ 0, the goal test waits for it, and the goal-priority stage keeps them.
+//!
+//! The rig is the notes' two-limb arm (eq. 2), whose two elbow solutions for a target at
+//! distance d are φ = ±acos((d² − a² − b²)/(2ab)) (law of cosines; `docs/design.md`, "The
+//! two-limb arm"). The required constraint is φ ≥ 0, penalised as `min(0, φ − margin)/√μ`:
+//! only the elbow-up solution satisfies it, and that is the reference every solve is checked
+//! against.
+
+use kinetik::nalgebra::{DMatrixViewMut, Point3};
+use kinetik::{
+    EvalContext, Goal, Problem, Regularization, RestartOptions, Slack, SolveReport, Solver, SolverConfig, SolverKind,
+    Term, rigs,
+};
+
+const A: f64 = 1.0;
+const B: f64 = 0.7;
+const TARGET: (f64, f64) = (1.2, 0.5);
+const MARGIN: f64 = 0.05;
+
+/// φ ≥ 0 as a clearance would be: residual `min(0, φ − margin)/√μ`, slack φ.
+#[derive(Debug)]
+struct ElbowUp {
+    required: bool,
+}
+
+impl Term for ElbowUp {
+    fn label(&self) -> &str {
+        "elbow up"
+    }
+    fn dim(&self) -> usize {
+        1
+    }
+    fn uses_kinematics(&self) -> bool {
+        false
+    }
+    fn required(&self) -> bool {
+        self.required
+    }
+    fn slack(&self, ctx: &EvalContext<'_>) -> Option<Slack> {
+        self.required.then_some(Slack { value: ctx.q[1], at: 7 })
+    }
+    fn evaluate(&self, ctx: &EvalContext<'_>, r: &mut [f64], j: Option<&mut DMatrixViewMut<'_, f64>>) {
+        let c = ctx.q[1] - MARGIN;
+        r[0] = 100.0 * c.min(0.0);
+        if let (Some(j), true) = (j, c < 0.0) {
+            j[(0, 1)] = 100.0;
+        }
+    }
+}
+
+/// The two elbow solutions (shoulder θ, elbow φ) for the target, φ of the first one > 0.
+fn elbow_solutions() -> [[f64; 2]; 2] {
+    let (tx, ty) = TARGET;
+    let d2 = tx * tx + ty * ty;
+    let phi = ((d2 - A * A - B * B) / (2.0 * A * B)).acos();
+    let theta = |p: f64| ty.atan2(tx) - (B * p.sin()).atan2(A + B * p.cos());
+    [[theta(phi), phi], [theta(-phi), -phi]]
+}
+
+fn problem(required: bool, pull_down: bool) -> Problem {
+    let rig = rigs::two_limb(A, B).unwrap();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig);
+    p.add_goal(Goal::position(tip, Point3::new(TARGET.0, TARGET.1, 0.0))).unwrap();
+    p.add_term(ElbowUp { required }).unwrap();
+    if pull_down {
+        // Strong enough that the whole problem's minimum misses the goal: the goal-priority
+        // stage then runs, and must keep the required term.
+        let down = elbow_solutions()[1];
+        p.add_term(Regularization::toward(down.to_vec(), 0.5)).unwrap();
+    }
+    p
+}
+
+/// One attempt, restarts off: restarts would hide a goal test that ignored the slack.
+fn solve(kind: SolverKind, p: &Problem, q0: &[f64]) -> SolveReport {
+    let mut s = kind.build(&SolverConfig { restarts: RestartOptions::off(), ..Default::default() }).unwrap();
+    let mut r = SolveReport::default();
+    s.solve_into(p, q0, &mut r).unwrap();
+    r
+}
+
+fn kinds() -> impl Iterator<Item = SolverKind> {
+    [SolverKind::Lm, SolverKind::GaussNewton, SolverKind::Ccd].into_iter()
+}
+
+/// Started exactly on the elbow-down solution, the goal is met at θ₀: a soft term lets the
+/// solve stop there (the control), a required one does not, and every solver ends on the
+/// elbow-up solution with the slack the term defines (φ) in the report.
+#[test]
+fn a_required_term_is_part_of_success() {
+    let [up, down] = elbow_solutions();
+    let tol = RestartOptions::default();
+    for kind in kinds() {
+        let soft = solve(kind, &problem(false, false), &down);
+        assert!(soft.goals_met(tol.position_tolerance, tol.rotation_tolerance), "{kind:?} control: {}", soft.brief());
+        assert!(soft.q[1] < 0.0 && soft.constraint.is_none(), "{kind:?} control stays elbow-down: {:?}", soft.q);
+
+        let r = solve(kind, &problem(true, false), &down);
+        let c = r.constraint.expect("a required term reports its slack");
+        assert_eq!((c.block, c.at), (1, 7), "{kind:?}");
+        assert!((c.value - r.q[1]).abs() < 1e-12, "{kind:?}: slack {} is φ = {}", c.value, r.q[1]);
+        assert!(r.succeeded(tol.position_tolerance, tol.rotation_tolerance), "{kind:?}: {}", r.brief());
+        assert!(
+            (r.q[0] - up[0]).abs() < 1e-3 && (r.q[1] - up[1]).abs() < 1e-3,
+            "{kind:?} ends elbow-up {:?}, not {:?}",
+            up,
+            r.q
+        );
+    }
+}
+
+/// The goal-priority stage solves the goals on the masked evaluation; a required term's rows
+/// must survive the mask (else the stage could walk into a collision), a soft term's must not.
+#[test]
+fn the_goal_priority_mask_keeps_required_terms() {
+    let down = elbow_solutions()[1];
+    for required in [true, false] {
+        let p = problem(required, true);
+        let mut ws = p.workspace();
+        p.evaluate_unchecked(&down, &mut ws, true);
+        p.evaluate_terms_masked(&down, &mut ws, true, true);
+        let off = p.block_offsets();
+        // Row of the elbow term: 100·(φ − margin) at φ < 0; the regulariser's rows are masked.
+        let expected = if required { 100.0 * (down[1] - MARGIN) } else { 0.0 };
+        assert!((ws.residual()[off[1]] - expected).abs() < 1e-12, "required {required}: {}", ws.residual()[off[1]]);
+        assert_eq!(ws.jacobian()[(off[1], 1)], if required { 100.0 } else { 0.0 });
+        assert!(ws.residual().rows(off[2], 2).iter().all(|&x| x == 0.0));
+    }
+}
+
+/// A violated slack is not a success, and the one-line report says so.
+#[test]
+fn a_violated_slack_is_reported() {
+    let down = elbow_solutions()[1];
+    let p = problem(true, false);
+    let mut r = SolveReport::default();
+    let mut s = SolverKind::Lm.build(&SolverConfig { restarts: RestartOptions::off(), ..Default::default() }).unwrap();
+    s.solve_into(&p, &down, &mut r).unwrap();
+    // One solve from the violated start with restarts off: whatever it reached, the report's
+    // verdict follows the slack it carries.
+    let c = r.constraint.unwrap();
+    assert_eq!(r.constraints_hold(), c.value >= 0.0);
+    let mut v = r.clone();
+    v.constraint = Some(kinetik::ConstraintSlack { value: -1e-3, ..c });
+    assert!(!v.succeeded(1.0, 1.0));
+    assert!(v.brief().starts_with("goals met but constraints violated"), "{}", v.brief());
+    v.constraint = Some(kinetik::ConstraintSlack { value: f64::NAN, ..c });
+    assert!(!v.succeeded(1.0, 1.0), "NaN slack is violated");
+}
