@@ -6,7 +6,8 @@ pub use kinetik_core::At;
 
 use crate::quote::clip;
 
-/// Everything that can go wrong reading a URDF file or extracting a rig from it.
+/// Everything that can go wrong reading a URDF file (or an SRDF file for it) or extracting a
+/// rig from it.
 ///
 /// Every message names the file (when loading from one), the element and the joint or link
 /// concerned, and the line where it can be recovered.
@@ -31,9 +32,10 @@ pub enum UrdfError {
         /// What is wrong.
         message: String,
     },
-    /// An element that is well-formed XML but not valid URDF: a missing attribute or child
-    /// (`name`, `type`, `<parent>`, `velocity` of `<limit>`, …), an unknown joint type, a number
-    /// that does not parse. `element` names it, e.g. ``joint `panda_joint1` `` or `<link>`.
+    /// An element that is well-formed XML but not valid URDF (or SRDF): a missing attribute or
+    /// child (`name`, `type`, `<parent>`, `velocity` of `<limit>`, `link1` of
+    /// `<disable_collisions>`, …), an unknown joint type, a number that does not parse.
+    /// `element` names it, e.g. ``joint `panda_joint1` `` or `<link>`.
     #[error("{element}{at}: {message}")]
     Invalid {
         /// The element, with its name when it has one.
@@ -236,6 +238,49 @@ pub enum UrdfError {
         /// The file, and the line of the tip's `<link>` for one tip.
         at: At,
     },
+    /// A link's `<collision>` element that cannot be read: no `<geometry>`, an empty or unknown
+    /// shape (the message lists the supported ones), a size that is missing, not a number, not
+    /// finite, negative (zero for a radius) or beyond [`LENGTH_LIMIT`](kinetik_core::LENGTH_LIMIT),
+    /// an `<origin>` that is not three finite numbers, a zero mesh scale or an empty mesh
+    /// filename.
+    #[error("link `{l}`{at}: {c}: {field} {message}", l = clip(.link), c = collision_tag(.collision.as_deref()))]
+    Collision {
+        /// The link holding the `<collision>`.
+        link: String,
+        /// The `<collision name>`, if it has one.
+        collision: Option<Box<str>>,
+        /// The value or element at fault, e.g. `<sphere radius>`, `<box size> y`, `<geometry>`.
+        // This and `collision` are `Box<str>` rather than `String` to keep `UrdfError` small.
+        field: Box<str>,
+        /// What is wrong with it, quoting the value as written.
+        message: String,
+        /// File and line of the element holding the value (of the `<collision>` itself when
+        /// its `<geometry>` is missing).
+        at: At,
+    },
+    /// The SRDF file could not be read.
+    #[error("cannot read SRDF file {}: {source}", path.display())]
+    SrdfIo {
+        /// The path as given.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// An SRDF `<disable_collisions>` naming a link that the URDF does not define.
+    #[error(
+        "<disable_collisions {attribute}=\"{l}\">{at}: the URDF (robot `{r}`) has no link `{l}`",
+        l = clip(.link), r = clip(.robot)
+    )]
+    SrdfUnknownLink {
+        /// `"link1"` or `"link2"`.
+        attribute: &'static str,
+        /// The link name as written.
+        link: String,
+        /// The URDF's `<robot name>`.
+        robot: String,
+        /// File and line of the `<disable_collisions>` element.
+        at: At,
+    },
     /// An error from kinetik-core while building the rig, with the URDF element it concerns.
     // The core's message names the joint whole: cut it like every quoted input.
     #[error("{element}{at}: {s}", s = kinetik_core::text::clip_to(&.source.to_string(), 300, 240))]
@@ -252,6 +297,14 @@ pub enum UrdfError {
 impl From<kinetik_core::Error> for UrdfError {
     fn from(source: kinetik_core::Error) -> Self {
         UrdfError::Core { element: "robot".into(), at: At::default(), source: Box::new(source) }
+    }
+}
+
+/// `<collision>` or `<collision name="n">` (the name clipped).
+fn collision_tag(name: Option<&str>) -> String {
+    match name {
+        Some(n) => format!("<collision name=\"{}\">", clip(n)),
+        None => "<collision>".to_owned(),
     }
 }
 

@@ -24,9 +24,19 @@
 //!
 //! # What is read, and what is ignored
 //!
-//! Only `<robot>`'s `<link name>`s and `<joint>`s matter for kinematics. Everything else —
-//! `<visual>`, `<collision>` and `<inertial>` (with `package://` meshes or geometry kinds urdf-rs
-//! does not know), `<material>`, `<transmission>` (ROS 1 or ROS 2 style), `<gazebo>` and its
+//! For kinematics, only `<robot>`'s `<link name>`s and `<joint>`s matter. Each link's `<collision>`
+//! elements are read too, as [`CollisionElement`]s ([`Urdf::collisions`]): the `name`, `<origin xyz
+//! rpy>` and the one shape in `<geometry>` — `<box size>`, `<cylinder radius length>`, `<sphere
+//! radius>`, `<capsule radius length>` (as urdf-rs reads it) or `<mesh filename scale>` (the
+//! filename kept as written, the mesh not opened). A `<collision>` that cannot be read is an error
+//! ([`UrdfError::Collision`]) naming the link, the field and the line: no `<geometry>`, none or
+//! several shapes in it, an unknown shape, a size that is not finite, negative (zero for a radius)
+//! or beyond [`kinetik_core::LENGTH_LIMIT`], a zero or non-finite mesh scale, an empty filename.
+//! [`Urdf::attachment`] says where a link's geometry sits on a rig, [`Urdf::adjacent`] which links
+//! a joint joins, and [`load_srdf`] reads an SRDF's `<disable_collisions>` pairs.
+//!
+//! Everything else — `<visual>` and `<inertial>` (with meshes or geometry kinds urdf-rs does
+//! not know), `<material>`, `<transmission>` (ROS 1 or ROS 2 style), `<gazebo>` and its
 //! sensors and plugins, `<ros2_control>`, and any custom element or attribute — is ignored, but
 //! the whole document must still be well-formed XML. Each `<joint>` is parsed by urdf-rs, on its
 //! own, so its errors can be tied to a joint name and line; urdf-rs ignores unknown children and
@@ -59,8 +69,8 @@
 //! # Errors
 //!
 //! Malformed XML, missing attributes, undefined links, duplicate names, cycles, non-finite
-//! numbers and inverted limits are [`UrdfError`]s whose messages name the file, element, joint
-//! or link and line; nothing here panics on any input.
+//! numbers, inverted limits and unreadable `<collision>` elements are [`UrdfError`]s whose
+//! messages name the file, element, joint or link and line; nothing here panics on any input.
 //!
 //! # Limits on hostile input
 //!
@@ -69,7 +79,9 @@
 //! - Lengths beyond [`kinetik_core::LENGTH_LIMIT`] (±1e100) are [`UrdfError::OutOfRange`]:
 //!   `<origin xyz>` components, and a prismatic joint's `<limit lower/upper>` and `<mimic
 //!   offset/multiplier>` (infinite prismatic limits still mean "unlimited"). Revolute limits,
-//!   `rpy` angles and revolute mimic values may be any finite number.
+//!   `rpy` angles and revolute mimic values may be any finite number. In `<collision>`, the
+//!   same limit holds for `<origin xyz>`, sizes and mesh scale factors
+//!   ([`UrdfError::Collision`]).
 //! - An axis is normalised without overflow (`0 1e200 1e200` is a fine direction); a zero axis
 //!   (norm below 1e-12) stays an error.
 //! - A rig with more than [`kinetik_core::MAX_DOF`] (2000) parameters is a [`UrdfError::Core`]
@@ -79,8 +91,10 @@
 //!   its first 40 characters and `… (N bytes)`.
 //! - Loading is linear in the file size (a 10 000-joint chain loads in well under a second).
 
+mod collision;
 mod error;
 use kinetik_core::text as quote;
+mod srdf;
 mod xml;
 
 use std::collections::{HashMap, HashSet};
@@ -90,8 +104,10 @@ use kinetik_core::nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use kinetik_core::numeric::{norm3, normalize3};
 use kinetik_core::{JointKind, JointSpec, LENGTH_LIMIT, Limits, MAX_DOF, Rig, RigBuilder};
 
+pub use collision::{CollisionElement, Geometry};
 pub use error::{At, UrdfError};
 use quote::clip;
+pub use srdf::{load_srdf, parse_srdf};
 
 /// The deepest element nesting a document may have, the `<robot>` element counting as depth 1:
 /// 64. Real URDFs stay below 10 (`<robot><link><visual><geometry><mesh>` is 5; `<gazebo>`
@@ -123,16 +139,52 @@ pub struct LoadOptions {
 /// Reads and checks the URDF file at `path`. Error messages name the file.
 pub fn load_file(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Urdf, UrdfError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|source| UrdfError::Io { path: path.to_owned(), source })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
+    let text = read_utf8(path, |source| UrdfError::Io { path: path.to_owned(), source })?;
+    parse(&text, Some(path.to_owned()), options)
+}
+
+/// The text of the file at `path`; `io` wraps a read error, and invalid UTF-8 is
+/// [`UrdfError::Xml`] at its line and column.
+fn read_utf8(path: &Path, io: impl FnOnce(std::io::Error) -> UrdfError) -> Result<String, UrdfError> {
+    let bytes = std::fs::read(path).map_err(io)?;
+    String::from_utf8(bytes).map_err(|e| {
         let (line, column) = xml::line_col(&String::from_utf8_lossy(e.as_bytes()), e.utf8_error().valid_up_to());
         UrdfError::Xml {
             at: At { file: Some(path.to_owned()), line: Some(line) },
             column,
             message: "the file is not valid UTF-8".into(),
         }
+    })
+}
+
+/// Parses `src` (of `file`) as XML, nested at most [`MAX_DEPTH`] deep, and checks that its root
+/// element is `<robot>` (`document` names the kind in the message: "a URDF document").
+fn parse_robot_xml<'s>(
+    src: &'s str,
+    lines: &xml::LineIndex,
+    file: &Option<PathBuf>,
+    document: &str,
+) -> Result<xml::Element<'s>, UrdfError> {
+    let root = xml::parse(src, MAX_DEPTH).map_err(|e| {
+        let (line, column) = lines.line_col(src, e.offset);
+        let at = At { file: file.clone(), line: Some(line) };
+        if e.too_deep {
+            // The element's name: the text after `<` up to a space, `/` or `>`.
+            let tag = src[e.offset + 1..].split(|c: char| c.is_whitespace() || c == '/' || c == '>').next();
+            UrdfError::TooDeep { element: tag.unwrap_or_default().to_owned(), max: MAX_DEPTH, at }
+        } else {
+            UrdfError::Xml { at, column, message: e.message }
+        }
     })?;
-    parse(&text, Some(path.to_owned()), options)
+    if root.name != "robot" {
+        let (line, column) = lines.line_col(src, root.start);
+        return Err(UrdfError::Xml {
+            at: At { file: file.clone(), line: Some(line) },
+            column,
+            message: format!("the root element is <{}>; {document}'s root is <robot>", clip(root.name)),
+        });
+    }
+    Ok(root)
 }
 
 /// Parses and checks a URDF document held in a string.
@@ -140,10 +192,12 @@ pub fn parse_str(xml: &str, options: &LoadOptions) -> Result<Urdf, UrdfError> {
     parse(xml, None, options)
 }
 
-/// The kinematic content of a URDF document, checked: links, joints, one tree.
+/// The kinematic content of a URDF document, checked: links, joints, one tree; and the links'
+/// collision geometry.
 ///
 /// Build rigs from it with [`whole_tree`](Urdf::whole_tree), [`chain`](Urdf::chain) or
-/// [`chains`](Urdf::chains).
+/// [`chains`](Urdf::chains); read the geometry with [`collisions`](Urdf::collisions) and place
+/// it on a rig with [`attachment`](Urdf::attachment).
 #[derive(Debug, Clone)]
 pub struct Urdf {
     file: Option<PathBuf>,
@@ -155,6 +209,8 @@ pub struct Urdf {
     /// For each link, the joint whose child it is.
     parent_joint: Vec<Option<usize>>,
     root: usize,
+    /// Every `<collision>` of every `<link>`, in file order.
+    collisions: Vec<CollisionElement>,
 }
 
 #[derive(Debug, Clone)]
@@ -212,24 +268,7 @@ struct RawJoint {
 fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf, UrdfError> {
     let lines = xml::LineIndex::new(src);
     let at = |offset: usize| At { file: file.clone(), line: Some(lines.line(offset)) };
-    let root = xml::parse(src, MAX_DEPTH).map_err(|e| {
-        let (line, column) = lines.line_col(src, e.offset);
-        let at = At { file: file.clone(), line: Some(line) };
-        if e.too_deep {
-            // The element's name: the text after `<` up to a space, `/` or `>`.
-            let tag = src[e.offset + 1..].split(|c: char| c.is_whitespace() || c == '/' || c == '>').next();
-            UrdfError::TooDeep { element: tag.unwrap_or_default().to_owned(), max: MAX_DEPTH, at }
-        } else {
-            UrdfError::Xml { at, column, message: e.message }
-        }
-    })?;
-    if root.name != "robot" {
-        return Err(UrdfError::Xml {
-            at: at(root.start),
-            column: lines.line_col(src, root.start).1,
-            message: format!("the root element is <{}>; a URDF document's root is <robot>", clip(root.name)),
-        });
-    }
+    let root = parse_robot_xml(src, &lines, &file, "a URDF document")?;
     // The <robot> start tag, re-emitted (never self-closing), so that urdf-rs sees the version
     // attribute and namespace declarations a joint may rely on.
     let mut header = String::from("<robot");
@@ -240,6 +279,7 @@ fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf
 
     let mut links: Vec<LinkInfo> = Vec::new();
     let mut link_index: HashMap<String, usize> = HashMap::new();
+    let mut collisions: Vec<CollisionElement> = Vec::new();
     let mut raw: Vec<RawJoint> = Vec::new();
     let mut joint_index: HashMap<String, usize> = HashMap::new();
     for el in &root.children {
@@ -263,6 +303,9 @@ fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf
                 }
                 link_index.insert(name.to_owned(), links.len());
                 links.push(LinkInfo { name: name.to_owned(), line });
+                for c in el.children.iter().filter(|c| c.name == "collision") {
+                    collisions.push(collision::read(c, name, &at)?);
+                }
             }
             "joint" => {
                 let joint = read_joint(src, &header, el, &at)?;
@@ -384,6 +427,7 @@ fn parse(src: &str, file: Option<PathBuf>, options: &LoadOptions) -> Result<Urdf
         link_index,
         parent_joint,
         root: roots[0],
+        collisions,
     })
 }
 

@@ -3,7 +3,8 @@
 //! It exists so that kinetik-urdf can (1) report line numbers — urdf-rs's errors carry none — and
 //! (2) hand urdf-rs only the elements kinematics needs (`<joint>`s and bare `<link name>`s), so a
 //! file is not rejected over a `<visual>` geometry urdf-rs does not know, a `<gazebo>` plugin or
-//! a `<ros2_control>` block. It checks well-formedness (tag nesting, quoting, attribute syntax,
+//! a `<ros2_control>` block, and (3) give the `<collision>` elements of links to
+//! [`collision`](crate::collision), which reads them itself. It checks well-formedness (tag nesting, quoting, attribute syntax,
 //! the five predefined entities and character references) but not namespaces or DTDs. It is
 //! iterative (no recursion), so hostile nesting depth cannot overflow the stack, and it never
 //! panics: every index is taken at an ASCII delimiter, which is always a char boundary.
@@ -22,7 +23,8 @@ pub(crate) struct Element<'a> {
     /// Byte offset just after the element's last `>`.
     pub end: usize,
     /// Child elements in source order (text, comments and CDATA are dropped; below
-    /// [`KEPT_DEPTH`] levels, elements are not kept).
+    /// [`KEPT_DEPTH`] levels, elements are not kept, except inside `<link><collision>`, down to
+    /// [`COLLISION_DEPTH`]).
     pub children: Vec<Element<'a>>,
 }
 
@@ -328,16 +330,30 @@ pub(crate) fn parse(src: &str, max_depth: usize) -> Result<Element<'_>, XmlError
 /// the tree shallow enough that dropping it cannot overflow the stack.
 const KEPT_DEPTH: usize = 3;
 
-/// Attaches a finished element to its parent (if within [`KEPT_DEPTH`]), or makes it the root.
+/// How deep the tree goes below `<robot><link><collision>`: two more levels, for
+/// `<collision><origin>`, `<collision><geometry>` and the shape inside it (`<geometry><box>`).
+const COLLISION_DEPTH: usize = 5;
+
+/// Whether a child of the innermost open element of `stack` is kept in the tree: within
+/// [`KEPT_DEPTH`], or within [`COLLISION_DEPTH`] inside a `<link>`'s `<collision>`.
+fn kept(stack: &[Element<'_>]) -> bool {
+    let depth = stack.len(); // the parent's depth, 1 for the root
+    depth < KEPT_DEPTH
+        || (depth < COLLISION_DEPTH
+            && stack.get(1).is_some_and(|e| e.name == "link")
+            && stack.get(2).is_some_and(|e| e.name == "collision"))
+}
+
+/// Attaches a finished element to its parent (if [`kept`]), or makes it the root.
 fn close<'a>(
     el: Element<'a>,
     stack: &mut [Element<'a>],
     root: &mut Option<Element<'a>>,
     at: usize,
 ) -> Result<(), XmlError> {
-    let depth = stack.len(); // the parent's depth, 1 for the root
+    let keep = kept(stack);
     match stack.last_mut() {
-        Some(parent) if depth < KEPT_DEPTH => parent.children.push(el),
+        Some(parent) if keep => parent.children.push(el),
         Some(_) => {}
         None if root.is_none() => *root = Some(el),
         None => return err(at, "a second root element (a document has exactly one)"),
@@ -376,6 +392,23 @@ mod tests {
         assert_eq!((j.name, j.attr("type")), ("joint", Some("fixed")));
         assert_eq!(line_col(src, j.start), (5, 3));
         assert!(src[j.start..j.end].starts_with("<joint") && src[j.start..j.end].ends_with("</joint>"));
+    }
+
+    #[test]
+    fn only_collision_elements_keep_their_deeper_children() {
+        let src = "<robot><link name=\"a\"><visual><geometry><box size=\"1 1 1\"/></geometry></visual>\
+                   <collision><origin xyz=\"1 2 3\"/><geometry><mesh filename=\"m.stl\"><x/></mesh></geometry></collision>\
+                   </link><gazebo><plugin><p/></plugin></gazebo></robot>";
+        let root = parse(src, 64).unwrap();
+        let link = &root.children[0];
+        let visual = link.child("visual").unwrap();
+        assert!(visual.children.is_empty(), "a <visual>'s children are dropped");
+        let collision = link.child("collision").unwrap();
+        assert_eq!(collision.child("origin").unwrap().attr("xyz"), Some("1 2 3"));
+        let mesh = collision.child("geometry").unwrap().child("mesh").unwrap();
+        assert_eq!(mesh.attr("filename"), Some("m.stl"));
+        assert!(mesh.children.is_empty(), "below the shape, elements are dropped");
+        assert!(root.children[1].child("plugin").unwrap().children.is_empty());
     }
 
     #[test]

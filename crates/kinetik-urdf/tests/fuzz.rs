@@ -30,10 +30,26 @@ fn check_error(e: &UrdfError) {
     assert!(msg.len() < 1024, "a {}-byte message: {}", msg.len(), &msg[..1024]);
 }
 
+/// Every link of an accepted file has a finite attachment on the whole tree and on the chains
+/// from (a few) links to each leaf, whose bases need not be the root.
+fn check_attachments(urdf: &kinetik_urdf::Urdf) {
+    let mut rigs: Vec<Rig> = urdf.whole_tree().into_iter().collect();
+    for base in urdf.link_names().take(4) {
+        rigs.extend(urdf.leaf_links().filter_map(|leaf| urdf.chain(base, leaf).ok()));
+    }
+    for rig in &rigs {
+        for link in urdf.link_names() {
+            let (_, t) = urdf.attachment(rig, link).unwrap_or_else(|| panic!("no attachment for link {link:?}"));
+            assert!(t.to_homogeneous().iter().all(|x| x.is_finite()), "attachment of {link:?} not finite: {t}");
+        }
+    }
+}
+
 fn exercise(xml: &str) {
     for options in [LoadOptions::default(), LoadOptions { floating_as_fixed: true, ..Default::default() }] {
         match parse_str(xml, &options) {
             Ok(urdf) => {
+                check_attachments(&urdf);
                 check_rig(urdf.whole_tree());
                 let root = urdf.root_link().to_owned();
                 let leaves: Vec<String> = urdf.leaf_links().map(str::to_owned).collect();
@@ -81,6 +97,17 @@ fn urdfish() -> impl Strategy<Value = String> {
         Just("<mimic joint=\"j\" multiplier=\"-1\"/>".to_string()),
         Just("<mimic joint=\"k\"/>".to_string()),
         Just("<!-- c -->".to_string()),
+        // Collision elements, good and bad.
+        Just("<collision>".to_string()),
+        Just("</collision>".to_string()),
+        Just("<geometry>".to_string()),
+        Just("</geometry>".to_string()),
+        Just("<sphere radius=\"0.1\"/>".to_string()),
+        Just("<sphere radius=\"-1e308\"/>".to_string()),
+        Just("<box size=\"1 NaN 1e101\"/>".to_string()),
+        Just("<cylinder radius=\"1e100\" length=\"1e100\"/>".to_string()),
+        Just("<mesh filename=\"package://p/m.stl\" scale=\"1e100 -1e100 1e-300\"/>".to_string()),
+        Just("<mesh filename=\"\" scale=\"0 1\"/>".to_string()),
         Just("&amp;&#0;&#x110000;".to_string()),
         "[ -~]{0,8}",
     ];
