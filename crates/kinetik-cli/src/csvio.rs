@@ -174,6 +174,11 @@ impl Table {
         Ok(first)
     }
 
+    /// The text of row `row`, column `col` (empty if the row is short).
+    pub fn text(&self, row: usize, col: usize) -> &str {
+        self.rows[row].1.get(col).unwrap_or("")
+    }
+
     /// The finite number in row `row`, column `col`, or an error naming file, line and column.
     pub fn number(&self, row: usize, col: usize) -> Result<f64, CliError> {
         let (line, rec) = &self.rows[row];

@@ -10,6 +10,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+mod collide;
 mod compare;
 mod csvio;
 mod output;
@@ -102,6 +103,10 @@ enum Cmd {
     /// Solve IK for the targets in a CSV file (one goal per --tip).
     #[command(allow_negative_numbers = true)]
     Solve(SolveArgs),
+    /// The smallest clearance of kinetik's collision geometry (and its pair) for the
+    /// configurations in a CSV file.
+    #[command(allow_negative_numbers = true)]
+    Distance(DistanceArgs),
     /// Retarget a BVH clip: pin end-effectors where the clip puts them (or lock them while in
     /// contact with the floor), solve every frame warm-started, write a BVH.
     #[command(allow_negative_numbers = true)]
@@ -244,6 +249,24 @@ pub(crate) struct SolveArgs {
     /// Threads for batch solving.
     #[arg(long, default_value_t = 1)]
     pub(crate) threads: usize,
+    #[command(flatten)]
+    pub(crate) collision: collide::CollisionArgs,
+}
+
+/// `kinetik distance` arguments.
+#[derive(Args)]
+pub(crate) struct DistanceArgs {
+    #[command(flatten)]
+    pub(crate) rig: RigArgs,
+    /// Input CSV with columns q0..q{n-1}.
+    #[arg(long)]
+    pub(crate) configs: PathBuf,
+    /// Output CSV: min_dist,link_a,link_b per configuration (the smallest clearance of
+    /// kinetik's geometry, m, and its pair; link_b may be `obstacle N`, the scene's N-th row).
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+    #[command(flatten)]
+    pub(crate) collision: collide::CollisionArgs,
 }
 
 /// `kinetik compare` arguments.
@@ -383,6 +406,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         }
         Cmd::Fk(args) => solve::fk(&args.rig, &args.configs, &args.out),
         Cmd::Solve(args) => solve::solve(&args),
+        Cmd::Distance(args) => solve::distance(&args),
         Cmd::Retarget(args) => retarget::retarget(&args),
         Cmd::Compare(args) => compare::compare(&args),
     }

@@ -15,7 +15,7 @@ use kinetik::kinetik_core::numeric::max_or_nan;
 use crate::csvio::{CsvStream, Table, num};
 use crate::output::{self, CsvOut, Input};
 use crate::source::Loaded;
-use crate::{CliError, GoalArg, PriorKind, RigArgs, SolveArgs, source};
+use crate::{CliError, DistanceArgs, GoalArg, PriorKind, RigArgs, SolveArgs, collide, source};
 
 /// The pose columns of one tip.
 const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
@@ -66,6 +66,45 @@ pub fn fk(args: &RigArgs, configs: &Path, out: &Path) -> Result<(), CliError> {
                 }
             }
             w.row(&row)?;
+        }
+    }
+    w.finish()
+}
+
+/// `kinetik distance`: the smallest clearance of kinetik's geometry and its pair, per
+/// configuration, streamed.
+pub fn distance(a: &DistanceArgs) -> Result<(), CliError> {
+    let mut inputs = vec![Input { flag: "--configs", path: &a.configs }];
+    if let Some(u) = &a.rig.urdf {
+        inputs.push(Input { flag: "--urdf", path: u });
+    }
+    for (flag, path) in a.collision.inputs() {
+        inputs.push(Input { flag, path });
+    }
+    output::check("--out", &a.out, &inputs)?;
+    one_stdin(&inputs)?;
+    if !a.collision.enabled() {
+        return Err(CliError::input("distance needs --obstacles FILE.csv or --self-collision"));
+    }
+    let loaded = source::load(&a.rig, false)?;
+    let model = collide::model(&a.collision, &a.rig, &loaded)?.expect("enabled");
+    let rig = &loaded.rig;
+    let mut stream = CsvStream::open(&a.configs)?;
+    stream.header_table().joint_values(rig.dof())?;
+    let header: Vec<String> = ["min_dist", "link_a", "link_b"].map(String::from).to_vec();
+    let mut w = CsvOut::create("--out", &a.out, &inputs, &header)?;
+    let mut k = Kinematics::new(rig);
+    loop {
+        let table = stream.next_table(CHUNK_ROWS)?;
+        if table.len() == 0 {
+            break;
+        }
+        for (r, q) in table.joint_values(rig.dof())?.iter().enumerate() {
+            let at = |e: &dyn std::fmt::Display| CliError::input(format!("{}:{}: {e}", table.path(), table.line(r)));
+            k.update(rig, q).map_err(|e| at(&e))?;
+            let (d, pair) = model.clearance(&k).expect("the model has pairs");
+            let (la, lb) = model.pair_names(pair);
+            w.row(&[finite(d)?, la.to_owned(), lb.to_owned()])?;
         }
     }
     w.finish()
@@ -187,6 +226,8 @@ struct Row {
     solve_ns: u128,
     /// With `--init previous`: the largest joint change from the previous row's solution.
     max_dq: Option<f64>,
+    /// With collision checking: the smallest clearance (m).
+    min_dist: Option<f64>,
     q: Vec<f64>,
 }
 
@@ -280,9 +321,13 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     if !matches!(a.init.as_str(), "zero" | "mid" | "previous") {
         inputs.push(Input { flag: "--init", path: Path::new(&a.init) });
     }
+    for (flag, path) in a.collision.inputs() {
+        inputs.push(Input { flag, path });
+    }
     output::check("--out", &a.out, &inputs)?;
     one_stdin(&inputs)?;
     let loaded = source::load(&a.rig, true)?;
+    let collision = collide::model(&a.collision, &a.rig, &loaded)?;
     let goal_weights = weights(&a.weight, &loaded)?;
     let prior = prior(a, loaded.rig.dof())?;
     let mut stream = CsvStream::open(&a.targets)?;
@@ -345,6 +390,9 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         }
         // Tracking: eq. 23's ε‖θ − θ_old‖², θ_old the previous row's solution, so that a
         // redundant rig does not drift through its null space from frame to frame.
+        if let Some(m) = &collision {
+            p.add_term(collide::term(m, &a.collision)?)?;
+        }
         let smooth = if tracking {
             p.add_term(Regularization::toward(rig.mid_pose(), TRACKING_REST_PULL))?;
             Some(p.add_term(Regularization::toward(rig.zero_pose(), TRACKING_SMOOTHING))?)
@@ -366,6 +414,9 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
         for (name, _) in &loaded.tips {
             header.extend([format!("{name}.pos_err"), format!("{name}.rot_err")]);
         }
+    }
+    if collision.is_some() {
+        header.push("min_dist".into());
     }
     header.extend(q_names(n));
     let mut out = CsvOut::create("--out", &a.out, &inputs, &header)?;
@@ -391,8 +442,11 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
             // NaN-keeping maxima: a NaN must reach the finiteness check, not vanish in a fold.
             let pos_err = max_or_nan(goal_errs.iter().map(|e| e.0));
             let rot_err = max_or_nan(goal_errs.iter().map(|e| e.1));
-            let success =
-                goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol) && p.bounds().contains(&report.q, 0.0);
+            // Success: the goals met, the limits held, and no overlap of kinetik's geometry.
+            let success = goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol)
+                && p.bounds().contains(&report.q, 0.0)
+                && report.constraints_hold();
+            let min_dist = report.constraint.map(|c| c.value);
             Ok(Row {
                 success,
                 pos_err,
@@ -401,6 +455,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                 iterations: report.iterations,
                 solve_ns,
                 max_dq: None,
+                min_dist,
                 q: report.q.clone(),
             })
         };
@@ -475,6 +530,11 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                 for &(p, r) in &r.goal_errs {
                     v.extend([finite(p)?, finite(r)?]);
                 }
+            }
+            if collision.is_some() {
+                let d =
+                    r.min_dist.ok_or_else(|| CliError::internal("a solve with collision checking had no clearance"))?;
+                v.push(finite(d)?);
             }
             for x in &r.q {
                 v.push(finite(*x)?);

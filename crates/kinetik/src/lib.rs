@@ -12,6 +12,7 @@
 //! | `minpack` | the `levenberg-marquardt` crate as a backend (`kinetik::backends`) | no |
 //! | `argmin` | argmin's Gauss-Newton and L-BFGS as backends (`kinetik::backends`) | no |
 //! | `urdf` | URDF files → rigs (`kinetik::urdf`) | no |
+//! | `collision` | collision-aware IK: link geometry, obstacles, the clearance term (`kinetik::collision`) | no |
 //! | `parallel` | batch solving over threads (`kinetik::batch`, std scoped threads) | no |
 //!
 //! Programs that take the solver from configuration use [`SolverKind`]:
@@ -44,6 +45,8 @@ pub use kinetik_core::*;
 pub use kinetik_backends as backends;
 #[cfg(feature = "ccd")]
 pub use kinetik_ccd as ccd;
+#[cfg(feature = "collision")]
+pub use kinetik_collision as collision;
 #[cfg(feature = "gauss-newton")]
 pub use kinetik_gauss_newton as gauss_newton;
 #[cfg(feature = "lm")]
