@@ -7,7 +7,7 @@ use std::sync::Arc;
 use clap::Args;
 use kinetik::collision::{ClearanceTerm, CollisionModel, CollisionOptions, DEFAULT_MU, Obstacle, scene};
 
-use crate::csvio::{Table, excerpt};
+use crate::csvio::excerpt;
 use crate::source::Loaded;
 use crate::{CliError, RigArgs};
 
@@ -56,7 +56,15 @@ impl CollisionArgs {
 
 /// The obstacles of a scene file; a bad row is an error naming file:line:column.
 pub(crate) fn read_scene(path: &Path) -> Result<Vec<Obstacle>, CliError> {
-    let t = Table::read(path)?;
+    // At most one row more than the cap is read: a huge file is refused without holding it.
+    let t = crate::csvio::CsvStream::open(path)?.next_table(kinetik::collision::MAX_OBSTACLES + 1)?;
+    if t.len() > kinetik::collision::MAX_OBSTACLES {
+        return Err(CliError::input(format!(
+            "{}: more than {} obstacle rows, the most kinetik checks",
+            t.path(),
+            kinetik::collision::MAX_OBSTACLES
+        )));
+    }
     let cols: Vec<usize> = scene::COLUMNS.iter().map(|c| t.column(c)).collect::<Result<_, _>>()?;
     let mut out = Vec::with_capacity(t.len());
     for r in 0..t.len() {

@@ -47,6 +47,8 @@ impl Stats {
 struct Case {
     name: String,
     rig: Rig,
+    /// Collision checking: the model, and the clearance term's margin.
+    collision: Option<(std::sync::Arc<kinetik::collision::CollisionModel>, crate::collide::CollisionArgs)>,
     /// (link, whether the goal is a full pose).
     goals: Vec<(LinkId, bool)>,
     /// Per target: one frame per goal.
@@ -55,18 +57,35 @@ struct Case {
 
 impl Case {
     fn new(name: String, rig: Rig, goals: Vec<(LinkId, bool)>, count: usize, seed: u64) -> Case {
+        Self::with_collision(name, rig, goals, count, seed, None)
+    }
+
+    /// With collision checking, targets come from configurations at least the margin clear of
+    /// kinetik's geometry (so each has a solution that succeeds), drawn from the same sequence.
+    fn with_collision(
+        name: String,
+        rig: Rig,
+        goals: Vec<(LinkId, bool)>,
+        count: usize,
+        seed: u64,
+        collision: Option<(std::sync::Arc<kinetik::collision::CollisionModel>, crate::collide::CollisionArgs)>,
+    ) -> Case {
         let p = Problem::new(rig.clone());
         let mut rng = SplitMix64::new(seed);
         let mut q = vec![0.0; rig.dof()];
         let mut k = Kinematics::new(&rig);
-        let targets = (0..count)
-            .map(|_| {
-                sample_within(p.bounds(), &mut rng, &mut q);
-                k.update_unchecked(&rig, &q);
-                goals.iter().map(|(l, _)| *k.frame(*l)).collect()
-            })
-            .collect();
-        Case { name, rig, goals, targets }
+        let mut targets = Vec::with_capacity(count);
+        while targets.len() < count {
+            sample_within(p.bounds(), &mut rng, &mut q);
+            k.update_unchecked(&rig, &q);
+            if let Some((m, a)) = &collision
+                && m.clearance(&k).is_none_or(|(d, _)| d.is_nan() || d < a.margin)
+            {
+                continue;
+            }
+            targets.push(goals.iter().map(|(l, _)| *k.frame(*l)).collect());
+        }
+        Case { name, rig, collision, goals, targets }
     }
 
     fn problem(&self) -> Result<(Problem, Vec<GoalId>), CliError> {
@@ -76,6 +95,9 @@ impl Case {
             let t = self.targets.first().map_or(Isometry3::identity(), |t| t[i]);
             let g = if *pose { Goal::pose(*l, t) } else { Goal::position(*l, Point3::from(t.translation.vector)) };
             ids.push(p.add_goal(g)?);
+        }
+        if let Some((m, a)) = &self.collision {
+            p.add_term(crate::collide::term(m, a)?)?;
         }
         Ok((p, ids))
     }
@@ -105,7 +127,9 @@ fn cases(args: &CompareArgs) -> Result<Vec<Case>, CliError> {
         let loaded = source::load(&rig_args, true)?;
         let tip = loaded.tips[0].1;
         let name = path.file_stem().map_or("urdf".into(), |s| s.to_string_lossy().into_owned());
-        return Ok(vec![Case::new(name, loaded.rig, vec![(tip, true)], args.count, args.seed)]);
+        let collision =
+            crate::collide::model(&args.collision, &rig_args, &loaded)?.map(|m| (m, args.collision.clone()));
+        return Ok(vec![Case::with_collision(name, loaded.rig, vec![(tip, true)], args.count, args.seed, collision)]);
     }
     match &args.rig {
         Some(name) => Ok(vec![one(name)?]),
@@ -159,6 +183,11 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
             return Err(kinetik::Error::NotCompiled { name: k.name(), feature: k.feature() }.into());
         }
     }
+    if args.collision.enabled() && args.urdf.is_none() {
+        return Err(CliError::input(
+            "collision checking in compare needs --urdf FILE --tip LINK (built-in rigs have no geometry)",
+        ));
+    }
     let cases = cases(args)?;
     // The outputs, checked before the work: the folder, and no plot file that is an input.
     std::fs::create_dir_all(&args.plot)
@@ -182,10 +211,11 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
     }
     progress.finish();
     crate::say!(
-        "{} targets per rig (seed {}), from the zero pose, library defaults, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits",
+        "{} targets per rig (seed {}), from the zero pose, library defaults, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits{}",
         args.count,
         args.seed,
-        args.restarts
+        args.restarts,
+        if args.collision.enabled() { ", no overlap (margin-clear targets)" } else { "" }
     );
     crate::say!(
         "{:<10} {:<20} {:<20} {:>9} {:>11} {:>11} {:>11} {:>10} {:>10}",
@@ -243,7 +273,7 @@ fn run_one(case: &Case, kind: SolverKind, restarts: &RestartOptions, progress: &
         let met = case.goals.iter().zip(&report.goal_errors).all(|((_, pose), e)| {
             e.position < restarts.position_tolerance && (!pose || e.rotation < restarts.rotation_tolerance)
         });
-        let met = met && problem.bounds().contains(&report.q, 0.0);
+        let met = met && problem.bounds().contains(&report.q, 0.0) && report.constraints_hold();
         ok += usize::from(met);
         if met {
             solved_micros.push(us);

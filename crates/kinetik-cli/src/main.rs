@@ -299,6 +299,10 @@ pub(crate) struct CompareArgs {
     /// Folder for the convergence plots (SVG and PNG).
     #[arg(long, default_value = "kinetik-compare")]
     pub(crate) plot: PathBuf,
+    /// Collision checking for the --urdf case: targets are then FK of configurations at least
+    /// --margin clear, and success also needs no overlap.
+    #[command(flatten)]
+    pub(crate) collision: collide::CollisionArgs,
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {

@@ -277,3 +277,43 @@ fn out_may_not_name_the_scene() {
     fails(&args, &["--obstacles"]);
     assert_eq!(std::fs::read_to_string(d.path().join("scene.csv")).unwrap(), scene);
 }
+
+/// Caps: a scene of more than 10 000 rows and a URDF of more than 1000 collision elements are
+/// typed errors, found before the work.
+#[test]
+fn scene_and_geometry_sizes_are_capped() {
+    let d = tempfile::tempdir().unwrap();
+    let mut scene = String::from("shape,x,y,z,qw,qx,qy,qz,sx,sy,sz\n");
+    for i in 0..10_001 {
+        scene.push_str(&format!("sphere,{},5,5,1,0,0,0,0.1,0,0\n", i as f64 * 0.001));
+    }
+    fails(&solve_args(d.path(), &scene, &[]), &["scene.csv", "more than 10000 obstacle rows"]);
+    // 1001 spheres on one link of a one-joint arm.
+    let mut urdf = String::from("<robot name=\"r\"><link name=\"base\"/><link name=\"arm\">");
+    for _ in 0..1001 {
+        urdf.push_str("<collision><geometry><sphere radius=\"0.01\"/></geometry></collision>");
+    }
+    urdf.push_str("</link><joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"arm\"/>");
+    urdf.push_str("<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>");
+    std::fs::write(d.path().join("big.urdf"), urdf).unwrap();
+    std::fs::write(d.path().join("s.csv"), "shape,x,y,z,qw,qx,qy,qz,sx,sy,sz\nsphere,2,2,2,1,0,0,0,0.1,0,0\n").unwrap();
+    std::fs::write(d.path().join("t.csv"), "x,y,z\n0,0,0\n").unwrap();
+    let args: Vec<String> = [
+        "solve",
+        "--urdf",
+        &s(&d.path().join("big.urdf")),
+        "--tip",
+        "arm",
+        "--goal",
+        "position",
+        "--targets",
+        &s(&d.path().join("t.csv")),
+        "--out",
+        &s(&d.path().join("o.csv")),
+        "--obstacles",
+        &s(&d.path().join("s.csv")),
+    ]
+    .map(String::from)
+    .to_vec();
+    fails(&args, &["big.urdf", "1001 <collision> elements", "1000"]);
+}

@@ -121,7 +121,13 @@ fn the_readme_commands_run_as_pasted() {
     let d = tempfile::tempdir().unwrap();
     for e in std::fs::read_dir(root.join("examples")).unwrap() {
         let p = e.unwrap().path();
-        std::fs::copy(&p, d.path().join(p.file_name().unwrap())).unwrap(); // follows the links
+        let to = d.path().join(p.file_name().unwrap());
+        if p.is_dir() {
+            // A folder of inputs (the collision test arm): linked, read in place.
+            std::os::unix::fs::symlink(p.canonicalize().unwrap(), to).unwrap();
+        } else {
+            std::fs::copy(&p, to).unwrap(); // follows the links
+        }
     }
     let joined = block.replace("\\\n", " ");
     let mut ran = 0;

@@ -305,13 +305,18 @@ pub fn sdf(shape: &ObstacleShape, p: &Point3<f64>) -> (f64, Vector3<f64>) {
 }
 
 /// Minimises the convex `φ` along the segment `a–b`: the value, the gradient of the minimum
-/// with respect to moving the segment, and the parameter `t`. Bisection on the sign of the
-/// directional derivative (non-decreasing, as φ is convex), to a parameter interval of 1e-12
-/// or 64 halvings (a coarser end makes the value's error, slope × interval, show in finite
-/// differences of the cost). Where the minimum sits on a crease of φ (inside a box, the segment's deepest
-/// point lies where two faces are equally near), the two sides' gradients g₋, g₊ are combined
-/// as `λg₋ + (1−λ)g₊` with zero derivative along the segment: by Danskin's theorem (the dual
-/// weights of the minimum), that is the gradient of the minimum's value.
+/// with respect to moving the segment, and the parameter `t`; or, once the minimum is known to
+/// be at least `above`, that bound (the witness then meaningless).
+///
+/// A safeguarded cutting-plane search: φ lies above its tangents, so the crossing of the
+/// tangents at the ends of the bracket (where the directional derivative is negative, and
+/// non-negative) bounds the minimum from below, and φ there bounds it from above. The next point
+/// is that crossing (bisection when it falls near an end of the bracket), until the bounds meet
+/// within 1e-13, the bracket is 1e-12 wide, or 64 steps. On the pieces where a box's or
+/// cylinder's φ is linear (inside it) the crossing is the minimum at once. Where the minimum
+/// sits on a crease of φ (inside a box, the segment's deepest point lies where two faces are
+/// equally near), the gradients just either side, g₋ and g₊, are combined as `λg₋ + (1−λ)g₊`
+/// with zero derivative along the segment: by Danskin's theorem, the gradient of the minimum.
 fn minimise_along(
     a: &Point3<f64>,
     b: &Point3<f64>,
@@ -335,27 +340,38 @@ fn minimise_along(
         return end;
     }
     let (mut lo, mut hi) = (start, end);
+    let mut best = if start.0 <= end.0 { start } else { end };
     for _ in 0..64 {
-        if hi.2 - lo.2 <= 1e-12 {
-            break;
-        }
-        // φ is convex, so it lies above both tangents: where they cross bounds its minimum.
         let (dl, dh) = (lo.1.dot(&u), hi.1.dot(&u));
         let cross = (hi.0 - lo.0 + dl * lo.2 - dh * hi.2) / (dl - dh);
         let bound = lo.0 + dl * (cross - lo.2);
         if bound >= above {
             return (bound, lo.1, lo.2);
         }
-        let m = at(0.5 * (lo.2 + hi.2));
+        let width = hi.2 - lo.2;
+        if best.0 - bound <= 1e-13 || width <= 1e-12 {
+            break;
+        }
+        let t = if cross > lo.2 + 0.01 * width && cross < hi.2 - 0.01 * width { cross } else { 0.5 * (lo.2 + hi.2) };
+        let m = at(t);
+        if m.0 < best.0 {
+            best = m;
+        }
         if m.1.dot(&u) < 0.0 {
             lo = m;
         } else {
             hi = m;
         }
     }
-    let (dl, dh) = (lo.1.dot(&u), hi.1.dot(&u));
-    let w = dh / (dh - dl); // in (0, 1]: dl < 0 ≤ dh
-    let g = lo.1 * w + hi.1 * (1.0 - w);
-    let t = lo.2 * w + hi.2 * (1.0 - w);
-    (lo.0.min(hi.0), g, t)
+    // The gradient of the minimum: φ's own where it is smooth (zero derivative along the
+    // segment), else Danskin's combination of the two sides'.
+    let t = best.2;
+    let eps = 1e-9;
+    let (minus, plus) = (at((t - eps).max(0.0)), at((t + eps).min(1.0)));
+    let (dm, dp) = (minus.1.dot(&u), plus.1.dot(&u));
+    if dm < 0.0 && dp > 0.0 && (plus.1 - minus.1).norm() > 1e-6 {
+        let w = dp / (dp - dm);
+        return (best.0, minus.1 * w + plus.1 * (1.0 - w), t);
+    }
+    best
 }

@@ -52,5 +52,5 @@ mod term;
 
 pub use error::{CollisionError, MeshError};
 pub use geometry::{Approach, Capsule, Obstacle, ObstacleShape};
-pub use model::{Body, CollisionModel, CollisionOptions, Other, Pair, Placed};
+pub use model::{Body, CollisionModel, CollisionOptions, MAX_BODIES, MAX_OBSTACLES, Other, Pair, Placed};
 pub use term::{ClearanceTerm, DEFAULT_MARGIN, DEFAULT_MU, MAX_ROWS};

@@ -15,6 +15,10 @@ use kinetik_core::nalgebra::{Point3, Vector3};
 /// The largest mesh file read (bytes): 512 MiB, far above real collision meshes (a few MB).
 pub const MAX_MESH_BYTES: u64 = 512 << 20;
 
+/// The most distinct vertices a mesh may have: 4 million (a fine visual mesh has a few hundred
+/// thousand; collision meshes, hundreds).
+pub const MAX_VERTICES: usize = 4_000_000;
+
 /// Where a mesh file name may point, in the order tried.
 ///
 /// - `package://PKG/REST`: `DIR/PKG/REST` for each `--package-path DIR`, then for each entry of
@@ -93,6 +97,9 @@ fn read_stl(path: &Path) -> Result<Vec<[f64; 3]>, String> {
         for v in t.vertices {
             let key = [v.0[0].to_bits(), v.0[1].to_bits(), v.0[2].to_bits()];
             if seen.insert(key) {
+                if out.len() == MAX_VERTICES {
+                    return Err(format!("more than {MAX_VERTICES} vertices"));
+                }
                 out.push([f64::from(v.0[0]), f64::from(v.0[1]), f64::from(v.0[2])]);
             }
         }
@@ -115,6 +122,9 @@ fn read_obj(path: &Path) -> Result<Vec<[f64; 3]>, String> {
                 .next()
                 .and_then(|s| s.parse::<f64>().ok())
                 .ok_or_else(|| format!("line {}: a vertex needs three numbers", i + 1))?;
+        }
+        if out.len() == MAX_VERTICES {
+            return Err(format!("more than {MAX_VERTICES} vertices"));
         }
         out.push(v);
     }

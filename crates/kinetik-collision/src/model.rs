@@ -13,6 +13,13 @@ use crate::fit::bounding_capsule;
 use crate::geometry::{Approach, Capsule, Obstacle, capsule_capsule, capsule_obstacle_below};
 use crate::mesh;
 
+/// The most `<collision>` elements a model takes: 1000 (self pairs grow as their square; real
+/// robots have tens).
+pub const MAX_BODIES: usize = 1000;
+
+/// The most obstacles a model takes: 10 000 (every evaluation bounds every pair).
+pub const MAX_OBSTACLES: usize = 10_000;
+
 /// A piece of the robot: a conservative capsule fixed to a rig link.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Body {
@@ -81,6 +88,18 @@ impl CollisionModel {
     ) -> Result<Self, CollisionError> {
         let file = urdf.file().map_or_else(|| "<string>".to_owned(), |p| p.display().to_string());
         let dir = urdf.file().and_then(Path::parent).map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+        if urdf.collisions().len() > MAX_BODIES {
+            return Err(CollisionError::Invalid(format!(
+                "{file}: {} <collision> elements, more than the {MAX_BODIES} kinetik checks",
+                urdf.collisions().len()
+            )));
+        }
+        if obstacles.len() > MAX_OBSTACLES {
+            return Err(CollisionError::Invalid(format!(
+                "{} obstacles, more than the {MAX_OBSTACLES} kinetik checks",
+                obstacles.len()
+            )));
+        }
         let mut bodies = Vec::new();
         for e in urdf.collisions() {
             let Some((anchor, offset)) = urdf.attachment(rig, &e.link) else { continue };

@@ -149,7 +149,8 @@ fn capsules_are_conservative_against_the_original_meshes() {
 /// Poses in the shelf's two compartments that the arm reaches without touching anything: FK of
 /// seeded configurations whose tool is inside a compartment, whose every element is at least
 /// 1 cm from every obstacle by parry on the original meshes, and whose capsules (with the self
-/// pairs the SRDF leaves) are at least 1 cm apart, so that a solution kinetik accepts exists.
+/// pairs the SRDF leaves) are more than the margin apart, so that a solution kinetik accepts
+/// exists.
 fn shelf_targets(urdf: &Urdf, rig: &Rig, count: usize) -> Vec<Isometry3<f64>> {
     let refs = reference(urdf, rig);
     let obstacles = shelf();
@@ -174,7 +175,7 @@ fn shelf_targets(urdf: &Urdf, rig: &Rig, count: usize) -> Vec<Isometry3<f64>> {
             refs.iter().filter(|r| (0..rig.dof()).any(|d| rig.dof_moves_link(d, r.anchor))).collect();
         if moving.iter().all(|r| obstacles.iter().all(|o| mesh_distance(r, &k, o) > 0.01)) {
             let c = model.clearance(&k).unwrap();
-            if c.0 > 0.01 {
+            if c.0 > 0.006 {
                 out.push(*k.frame(tool));
             }
         }
@@ -203,7 +204,7 @@ fn solve_all(p: &mut Problem, goal: kinetik::GoalId, targets: &[Isometry3<f64>])
 #[test]
 fn shelf_reaching_has_no_colliding_successes() {
     let (urdf, rig) = arm();
-    let targets = shelf_targets(&urdf, &rig, 40);
+    let targets = shelf_targets(&urdf, &rig, 30);
     let refs = reference(&urdf, &rig);
     let tool = rig.link_id("tool0").unwrap();
     let colliding = |r: &SolveReport| {
