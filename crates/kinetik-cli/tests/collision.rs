@@ -51,9 +51,9 @@ fn read(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path).unwrap().lines().map(|l| l.split(',').map(String::from).collect()).collect()
 }
 
-/// Configurations that reach into the shelf's compartments with more than 1 cm clearance of
-/// kinetik's geometry (the best 3 of 200 000 seeded uniform samples by `kinetik distance`):
-/// their tool poses are targets with a collision-free solution.
+/// Configurations that reach into the shelf's compartments (3 of 200 000 seeded uniform samples,
+/// chosen as the clearest by an earlier capsule fit; with the current fit the first overlaps a
+/// board by 5.8 mm, so a collision-free solution is not guaranteed for every row).
 const REACH: &str = "q0,q1,q2,q3,q4,q5
 -2.8429671144184208,4.441707817658166,-1.3252267029230074,-3.1220969403547483,-5.211277487766433,2.553420867556346
 -6.076366932896873,5.100360819147491,1.1409279921796873,-0.1129651635043123,1.0798745163578012,-0.9040704733595097
@@ -99,9 +99,8 @@ fn solve_writes_min_dist_and_distance_agrees() {
     let col = |name: &str| h.iter().position(|c| c == name).unwrap();
     assert_eq!(col("min_dist") + 1, col("q0"), "min_dist comes just before q0: {h:?}");
     // The solutions, as a configs file for `distance`.
-    // The success floor is kinetik-collision's test (shelf targets with more room); these
-    // three have 1.1 cm at best and one of them is solved (seeded, so always the same one):
-    // here a success has no overlap, and `distance` agrees with every row.
+    // The success floor is kinetik-collision's test; of these three one is solved (seeded, so
+    // always the same one): here a success has no overlap, and `distance` agrees with every row.
     let mut qs = String::from("q0,q1,q2,q3,q4,q5\n");
     let succeeded = rows[1..].iter().filter(|r| r[col("success")] == "1").count();
     assert!(succeeded >= 1, "{rows:?}");

@@ -4,19 +4,24 @@
 //! The solve path is the `kinetik solve` command's, option for option (the library's defaults:
 //! LM, 50 seeded restarts, a goal tolerance a tenth of the success tolerances; tracking with
 //! `init="previous"` adds eq. 23, the pull towards the middle of the limits and a settled first
-//! row), so the same input gives the same output as the CLI. See `docs/python.md`.
+//! row; collision checking adds the clearance term and needs its constraint for success), so the
+//! same input gives the same output as the CLI. See `docs/python.md`.
 
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use kinetik::collision::{ClearanceTerm, CollisionModel, CollisionOptions, DEFAULT_MU, Obstacle, scene};
 use kinetik::kinematics::{Kinematics, check_q};
 use kinetik::nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
+use kinetik::urdf::Urdf;
 use kinetik::{
     Goal, GoalId, LinkId, Problem, Regularization, RestartOptions, RestartOrder, Rig, SolveReport, Solver,
     SolverConfig, SolverKind, SolverOptions, TRACKING_REST_PULL, TRACKING_SMOOTHING, TermId, Tracker,
 };
 use numpy::ndarray::{Array1, Array2, ArrayViewD, Ix1, Ix2};
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn, PyArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyUserWarning, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
@@ -32,11 +37,36 @@ fn err(e: impl std::fmt::Display) -> PyErr {
     Error::new_err(e.to_string())
 }
 
+// `solve`'s default `margin=0.005` (written out in its signature, so that `help()` shows it) is
+// the CLI's `--margin` default.
+const _: () = assert!(0.005 == kinetik::collision::DEFAULT_MARGIN);
+
+/// Two link names: an SRDF's disabled pair, or the pair of a clearance (the second may be
+/// `obstacle N`).
+type LinkPair = (String, String);
+
+/// An SRDF: its file (absolute, for messages) and text.
+type SrdfFile = (PathBuf, String);
+
+/// A URDF robot's description: what it pickles by, and what collision checking reads.
+#[derive(Clone)]
+struct UrdfSource {
+    /// The URDF text.
+    text: String,
+    /// The file it was read from (absolute): relative mesh paths resolve against its folder.
+    /// `None` for URDF text, whose relative mesh paths resolve against the current directory.
+    path: Option<PathBuf>,
+    /// The SRDF: its file (absolute, for messages) and text.
+    srdf: Option<SrdfFile>,
+    /// The folders `package://` resolves in (absolute), before `ROS_PACKAGE_PATH`.
+    package_paths: Vec<PathBuf>,
+}
+
 /// Where a robot came from, so that it pickles by its description (workers rebuild it).
 #[derive(Clone)]
 enum Source {
     Builtin(String),
-    Urdf(String),
+    Urdf(Box<UrdfSource>),
 }
 
 /// A robot: its rig, the end-effector links (tips) whose poses `fk` returns and `solve` targets.
@@ -46,6 +76,37 @@ struct Robot {
     tips: Vec<(String, LinkId)>,
     base: Option<String>,
     source: Source,
+    /// The parsed URDF (of the text) and the SRDF's disabled pairs, for URDF robots.
+    urdf: Option<(Urdf, Vec<LinkPair>)>,
+}
+
+/// `m`, prefixed by `file` unless it names it already.
+fn in_file(file: Option<&str>, m: String) -> String {
+    match file {
+        Some(f) if !m.contains(f) => format!("{f}: {m}"),
+        _ => m,
+    }
+}
+
+/// `p` made absolute against the current directory (not resolving links), so that a pickled
+/// robot names the same files in a worker whatever its directory.
+fn absolute(p: &Path, what: &str) -> PyResult<PathBuf> {
+    std::path::absolute(p).map_err(|e| err(format!("{what} {}: {e}", p.display())))
+}
+
+/// The SRDF file and package folders of `from_urdf` and `from_urdf_string`, read now.
+fn extras(srdf: Option<PathBuf>, package_paths: Option<Vec<PathBuf>>) -> PyResult<(Option<SrdfFile>, Vec<PathBuf>)> {
+    let srdf = match srdf {
+        None => None,
+        Some(p) => {
+            let text =
+                std::fs::read_to_string(&p).map_err(|e| err(format!("cannot read SRDF file {}: {e}", p.display())))?;
+            Some((absolute(&p, "srdf")?, text))
+        }
+    };
+    let dirs =
+        package_paths.unwrap_or_default().iter().map(|d| absolute(d, "package_paths")).collect::<PyResult<_>>()?;
+    Ok((srdf, dirs))
 }
 
 fn build_robot(source: Source, tips: Vec<String>, base: Option<String>) -> PyResult<Robot> {
@@ -54,6 +115,7 @@ fn build_robot(source: Source, tips: Vec<String>, base: Option<String>) -> PyRes
             return Err(err(format!("tips: `{t}` is given more than once")));
         }
     }
+    let mut parsed = None;
     let rig = match &source {
         Source::Builtin(name) => {
             if base.is_some() {
@@ -63,18 +125,30 @@ fn build_robot(source: Source, tips: Vec<String>, base: Option<String>) -> PyRes
                 err(format!("unknown rig `{name}` (built-in: {}, chain-N)", kinetik::rigs::BUILTIN_NAMES.join(", ")))
             })?
         }
-        Source::Urdf(text) => {
+        Source::Urdf(u) => {
+            let file = u.path.as_ref().map(|p| p.display().to_string());
+            let at = |m: String| err(in_file(file.as_deref(), m));
             if tips.is_empty() {
-                return Err(err("a URDF robot needs tips=[LINK, ...] (the end-effector links)"));
+                return Err(at("a URDF robot needs tips=[LINK, ...] (the end-effector links)".into()));
             }
-            let urdf = kinetik::urdf::parse_str(text, &Default::default()).map_err(err)?;
+            let urdf = kinetik::urdf::parse_str(&u.text, &Default::default()).map_err(|e| at(e.to_string()))?;
             let b = base.clone().unwrap_or_else(|| urdf.root_link().to_owned());
             let names: Vec<&str> = tips.iter().map(String::as_str).collect();
-            match names.as_slice() {
+            let rig = match names.as_slice() {
                 [one] => urdf.chain(&b, one),
                 many => urdf.chains(&b, many),
             }
-            .map_err(err)?
+            .map_err(|e| at(e.to_string()))?;
+            for t in &tips {
+                rig.link_id(t).map_err(|_| at(format!("tips: the robot has no link `{t}`")))?;
+            }
+            let disabled = match &u.srdf {
+                None => Vec::new(),
+                Some((path, text)) => kinetik::urdf::parse_srdf(text, &urdf)
+                    .map_err(|e| err(in_file(Some(&path.display().to_string()), e.to_string())))?,
+            };
+            parsed = Some((urdf, disabled));
+            rig
         }
     };
     let mut tip_ids = Vec::new();
@@ -91,7 +165,75 @@ fn build_robot(source: Source, tips: Vec<String>, base: Option<String>) -> PyRes
         let id = rig.link_id(&t).map_err(|_| err(format!("tips: the robot has no link `{t}`")))?;
         tip_ids.push((t, id));
     }
-    Ok(Robot { rig, tips: tip_ids, base, source })
+    Ok(Robot { rig, tips: tip_ids, base, source, urdf: parsed })
+}
+
+/// A scene row's name for the shape codes of the numeric form (0 sphere, 1 box, 2 capsule,
+/// 3 cylinder, 4 halfspace: [`scene::SHAPES`]' order).
+fn shape_of(v: &Bound<'_, PyAny>) -> Result<String, String> {
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(s.to_string());
+    }
+    let code: f64 = v
+        .extract()
+        .map_err(|_| format!("expected a shape name ({}) or code 0–4, got {}", scene::SHAPES.join(", "), repr(v)))?;
+    if code.fract() == 0.0 && (0.0..scene::SHAPES.len() as f64).contains(&code) {
+        return Ok(scene::SHAPES[code as usize].to_owned());
+    }
+    let codes: Vec<String> = scene::SHAPES.iter().enumerate().map(|(i, s)| format!("{i} {s}")).collect();
+    Err(format!("shape code {code} is not one of {}", codes.join(", ")))
+}
+
+/// A short `repr` of a Python value for a message.
+fn repr(v: &Bound<'_, PyAny>) -> String {
+    let r = v.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into());
+    kinetik::kinetik_core::text::clip(&r).to_string()
+}
+
+/// The obstacles of `solve(obstacles=...)` and `distance`: rows `[shape, x, y, z, qw, qx, qy,
+/// qz, sx, sy, sz]` (shape a name or a code), as a list or an N × 11 array. Errors name the
+/// row and the column.
+fn read_obstacles(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Obstacle>> {
+    let width = scene::COLUMNS.len();
+    let columns = scene::COLUMNS.join(", ");
+    if obj.is_instance_of::<PyString>() {
+        return Err(err(format!("obstacles: expected rows [{columns}] or an N × {width} array, got a str")));
+    }
+    if let Ok(shape) = obj.getattr("shape")
+        && let Ok(dims) = shape.extract::<Vec<usize>>()
+        && (dims.len() != 2 || dims[1] != width)
+    {
+        return Err(err(format!("obstacles: expected an N × {width} array ({columns}), got shape {}", repr(&shape))));
+    }
+    let rows = obj
+        .try_iter()
+        .map_err(|_| err(format!("obstacles: expected rows [{columns}] or an N × {width} array, got {}", repr(obj))))?;
+    let mut out = Vec::new();
+    for (i, row) in rows.enumerate() {
+        let row = row?;
+        let bad_row =
+            |got: String| err(format!("obstacles[{i}]: expected a row of {width} values ({columns}), got {got}"));
+        if row.is_instance_of::<PyString>() {
+            return Err(bad_row(repr(&row)));
+        }
+        let values: Vec<Bound<'_, PyAny>> =
+            row.try_iter().map_err(|_| bad_row(repr(&row)))?.collect::<PyResult<_>>()?;
+        if values.len() != width {
+            return Err(bad_row(format!("{} values", values.len())));
+        }
+        let at = |c: usize, m: String| err(format!("obstacles[{i}], column `{}`: {m}", scene::COLUMNS[c]));
+        let shape = shape_of(&values[0]).map_err(|m| at(0, m))?;
+        let mut v = [0.0; 10];
+        for (c, x) in v.iter_mut().enumerate() {
+            let cell = &values[c + 1];
+            if cell.is_instance_of::<PyString>() {
+                return Err(at(c + 1, format!("{} is not a number", repr(cell))));
+            }
+            *x = cell.extract().map_err(|_| at(c + 1, format!("{} is not a number", repr(cell))))?;
+        }
+        out.push(scene::obstacle(&shape, &v).map_err(|e| at(e.column, e.message))?);
+    }
+    Ok(out)
 }
 
 /// Rows of a 1-D or 2-D float array with `width` columns, copied only where the layout is not
@@ -152,6 +294,8 @@ struct Row {
     rot_err: f64,
     iterations: usize,
     solve_ns: u64,
+    /// With collision checking: the smallest clearance (m), the report's constraint slack.
+    min_dist: Option<f64>,
 }
 
 /// A thread's problem, goals, tracking term, solver and report.
@@ -169,6 +313,8 @@ struct Job {
     threads: usize,
     pos_tol: f64,
     rot_tol: f64,
+    /// With collision checking: the model and the margin of its clearance term.
+    collision: Option<(Arc<CollisionModel>, f64)>,
 }
 
 impl Job {
@@ -182,6 +328,11 @@ impl Job {
                 Goal::position(*tip, Point3::origin())
             };
             ids.push(p.add_goal(g).map_err(|e| e.to_string())?);
+        }
+        // As `kinetik solve`: the clearance term after the goals, before the tracking terms.
+        if let Some((model, margin)) = &self.collision {
+            let term = ClearanceTerm::new(model.clone(), *margin, DEFAULT_MU).map_err(|e| e.to_string())?;
+            p.add_term(term).map_err(|e| e.to_string())?;
         }
         let smooth = if tracking {
             p.add_term(Regularization::toward(self.rig.mid_pose(), TRACKING_REST_PULL)).map_err(|e| e.to_string())?;
@@ -210,8 +361,15 @@ impl Job {
         let errs: Vec<(f64, f64)> =
             report.goal_errors.iter().map(|e| (e.position, if self.pose { e.rotation } else { 0.0 })).collect();
         let max = |v: &mut dyn Iterator<Item = f64>| kinetik::kinetik_core::numeric::max_or_nan(v);
-        let success =
-            errs.iter().all(|&(a, b)| a <= self.pos_tol && b <= self.rot_tol) && p.bounds().contains(&report.q, 0.0);
+        // Success: the goals met, the limits held, and no overlap of kinetik's geometry.
+        let success = errs.iter().all(|&(a, b)| a <= self.pos_tol && b <= self.rot_tol)
+            && p.bounds().contains(&report.q, 0.0)
+            && report.constraints_hold();
+        let min_dist = match (&self.collision, report.constraint) {
+            (None, _) => None,
+            (Some(_), Some(c)) => Some(c.value),
+            (Some(_), None) => return Err(format!("targets[{i}]: a solve with collision checking had no clearance")),
+        };
         Ok(Row {
             q: report.q.clone(),
             success,
@@ -219,6 +377,7 @@ impl Job {
             rot_err: max(&mut errs.iter().map(|e| e.1)),
             iterations: report.iterations,
             solve_ns,
+            min_dist,
         })
     }
 
@@ -283,6 +442,10 @@ struct Solution {
     /// Wall time of the row's solve, in nanoseconds.
     #[pyo3(get)]
     solve_ns: Py<PyArray1<i64>>,
+    /// With collision checking: the smallest clearance of kinetik's geometry at the row's
+    /// solution (m; negative: overlapping). `None` without collision checking.
+    #[pyo3(get)]
+    min_dist: Option<Py<PyArray1<f64>>>,
 }
 
 #[pymethods]
@@ -356,25 +519,40 @@ fn parse_kind(solver: &str) -> PyResult<SolverKind> {
 #[pymethods]
 impl Robot {
     /// A robot from a URDF file: the chain from `base` (default: the root link) to each tip.
+    /// `srdf`: an SRDF file whose `<disable_collisions>` pairs self-collision checking skips;
+    /// `package_paths`: folders `package://PKG/...` meshes resolve in, as `DIR/PKG/...`, before
+    /// `ROS_PACKAGE_PATH`. Meshes are read when a solve or distance checks collisions (relative
+    /// mesh paths against the URDF file's folder).
     #[staticmethod]
-    #[pyo3(signature = (path, tips, base=None))]
-    fn from_urdf(path: std::path::PathBuf, tips: Vec<String>, base: Option<String>) -> PyResult<Robot> {
+    #[pyo3(signature = (path, tips, base=None, srdf=None, package_paths=None))]
+    fn from_urdf(
+        path: PathBuf,
+        tips: Vec<String>,
+        base: Option<String>,
+        srdf: Option<PathBuf>,
+        package_paths: Option<Vec<PathBuf>>,
+    ) -> PyResult<Robot> {
         // Read here so that the robot pickles by its text; the loader's messages name the file.
         let text = std::fs::read_to_string(&path).map_err(|e| err(format!("{}: cannot read: {e}", path.display())))?;
-        let file = path.display().to_string();
-        build_robot(Source::Urdf(text), tips, base).map_err(|e| {
-            Python::attach(|py| {
-                let m = e.value(py).to_string();
-                if m.contains(&file) { e } else { err(format!("{file}: {m}")) }
-            })
-        })
+        let path = absolute(&path, "path")?;
+        let (srdf, package_paths) = extras(srdf, package_paths)?;
+        build_robot(Source::Urdf(Box::new(UrdfSource { text, path: Some(path), srdf, package_paths })), tips, base)
     }
 
-    /// A robot from URDF text.
+    /// A robot from URDF text; `srdf` (a file) and `package_paths` as for `from_urdf`.
+    /// Relative mesh paths of the text resolve against the current directory (at the time a
+    /// solve or distance reads them).
     #[staticmethod]
-    #[pyo3(signature = (text, tips, base=None))]
-    fn from_urdf_string(text: String, tips: Vec<String>, base: Option<String>) -> PyResult<Robot> {
-        build_robot(Source::Urdf(text), tips, base)
+    #[pyo3(signature = (text, tips, base=None, srdf=None, package_paths=None))]
+    fn from_urdf_string(
+        text: String,
+        tips: Vec<String>,
+        base: Option<String>,
+        srdf: Option<PathBuf>,
+        package_paths: Option<Vec<PathBuf>>,
+    ) -> PyResult<Robot> {
+        let (srdf, package_paths) = extras(srdf, package_paths)?;
+        build_robot(Source::Urdf(Box::new(UrdfSource { text, path: None, srdf, package_paths })), tips, base)
     }
 
     /// A built-in rig (`two-limb`, `panda`, `ur5`, `humanoid`, `chain-N`); tips default to the
@@ -387,35 +565,53 @@ impl Robot {
 
     /// Rebuilds a pickled robot.
     #[staticmethod]
-    fn _restore(kind: &str, text: String, tips: Vec<String>, base: Option<String>) -> PyResult<Robot> {
-        let source = if kind == "builtin" { Source::Builtin(text) } else { Source::Urdf(text) };
+    #[pyo3(signature = (kind, text, tips, base, path=None, srdf=None, package_paths=Vec::new()))]
+    fn _restore(
+        kind: &str,
+        text: String,
+        tips: Vec<String>,
+        base: Option<String>,
+        path: Option<PathBuf>,
+        srdf: Option<SrdfFile>,
+        package_paths: Vec<PathBuf>,
+    ) -> PyResult<Robot> {
+        let source = if kind == "builtin" {
+            Source::Builtin(text)
+        } else {
+            Source::Urdf(Box::new(UrdfSource { text, path, srdf, package_paths }))
+        };
         build_robot(source, tips, base)
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let r = slf.get();
-        let (kind, text) = match &r.source {
-            Source::Builtin(n) => ("builtin", n.clone()),
-            Source::Urdf(t) => ("urdf", t.clone()),
-        };
+        let py = slf.py();
         let tips: Vec<String> =
             if matches!(r.source, Source::Builtin(_)) && r.tips.len() == 1 && r.tips[0].0 == kinetik::rigs::TIP {
                 Vec::new()
             } else {
                 r.tips.iter().map(|t| t.0.clone()).collect()
             };
-        let py = slf.py();
+        let mut args = vec![
+            PyString::new(py, if matches!(r.source, Source::Builtin(_)) { "builtin" } else { "urdf" }).into_any(),
+            PyString::new(
+                py,
+                match &r.source {
+                    Source::Builtin(n) => n,
+                    Source::Urdf(u) => &u.text,
+                },
+            )
+            .into_any(),
+            tips.into_pyobject(py)?.into_any(),
+            r.base.clone().into_pyobject(py)?.into_any(),
+        ];
+        if let Source::Urdf(u) = &r.source {
+            args.push(u.path.clone().into_pyobject(py)?.into_any());
+            args.push(u.srdf.clone().into_pyobject(py)?.into_any());
+            args.push(u.package_paths.clone().into_pyobject(py)?.into_any());
+        }
         let f = slf.get_type().getattr("_restore")?;
-        let args = PyTuple::new(
-            py,
-            [
-                PyString::new(py, kind).into_any(),
-                PyString::new(py, &text).into_any(),
-                tips.into_pyobject(py)?.into_any(),
-                r.base.clone().into_pyobject(py)?.into_any(),
-            ],
-        )?;
-        Ok((f, args))
+        Ok((f, PyTuple::new(py, args)?))
     }
 
     /// Number of joint parameters (the length of q).
@@ -470,8 +666,11 @@ impl Robot {
         Ok(out.map_err(err)?.into_pyarray(py))
     }
 
-    /// Batch IK, as `kinetik solve` does it (see docs/python.md for every argument).
-    #[pyo3(signature = (targets, goal="pose", init=None, threads=1, seed=None, restarts=None, pos_tol=1e-4, rot_tol=1e-3, solver="lm", max_iters=100, time_budget_ms=None))]
+    /// Batch IK, as `kinetik solve` does it (see docs/python.md for every argument). With
+    /// `obstacles` (rows `[shape, x, y, z, qw, qx, qy, qz, sx, sy, sz]`, or an N × 11 array
+    /// whose shape column is a code: 0 sphere, 1 box, 2 capsule, 3 cylinder, 4 halfspace) or
+    /// `self_collision=True`, as `kinetik solve --obstacles/--self-collision --margin`.
+    #[pyo3(signature = (targets, goal="pose", init=None, threads=1, seed=None, restarts=None, pos_tol=1e-4, rot_tol=1e-3, solver="lm", max_iters=100, time_budget_ms=None, obstacles=None, self_collision=false, margin=0.005))]
     #[allow(clippy::too_many_arguments)]
     fn solve<'py>(
         &self,
@@ -487,6 +686,9 @@ impl Robot {
         solver: &str,
         max_iters: usize,
         time_budget_ms: Option<f64>,
+        obstacles: Option<Bound<'py, PyAny>>,
+        self_collision: bool,
+        margin: f64,
     ) -> PyResult<Solution> {
         let kind = parse_kind(solver)?;
         let pose = match goal {
@@ -504,6 +706,9 @@ impl Robot {
         }
         if threads == 0 {
             return Err(err("threads must be ≥ 1"));
+        }
+        if !(margin.is_finite() && (0.0..=1e3).contains(&margin)) {
+            return Err(err(format!("margin must be a length in [0, 1000] m, got {margin}")));
         }
         let time_budget = match time_budget_ms {
             None => None,
@@ -569,6 +774,7 @@ impl Robot {
             }),
             restarts: restart_options,
         };
+        let collision = self.collision_model(py, obstacles.as_ref(), self_collision)?.map(|m| (m, margin));
         let job = Job {
             rig: self.rig.clone(),
             tips: self.tips.iter().map(|t| t.1).collect(),
@@ -580,6 +786,7 @@ impl Robot {
             threads,
             pos_tol,
             rot_tol,
+            collision,
         };
         job.state(&job.config, false).map_err(err)?; // configuration errors before any work
         let solved = py.detach(|| job.run()).map_err(err)?;
@@ -592,7 +799,45 @@ impl Robot {
             rot_err: Array1::from_iter(solved.iter().map(|r| r.rot_err)).into_pyarray(py).unbind(),
             iterations: Array1::from_iter(solved.iter().map(|r| r.iterations as i64)).into_pyarray(py).unbind(),
             solve_ns: Array1::from_iter(solved.iter().map(|r| r.solve_ns as i64)).into_pyarray(py).unbind(),
+            min_dist: job.collision.map(|_| {
+                Array1::from_iter(solved.iter().map(|r| r.min_dist.unwrap_or(f64::NAN))).into_pyarray(py).unbind()
+            }),
         })
+    }
+
+    /// The smallest clearance of kinetik's geometry per configuration and its pair, as
+    /// `kinetik distance`: configs (dof,) or (m, dof) → (min_dist (m,) in m, [(link_a, link_b)]),
+    /// link_b a link or `obstacle N` (the N-th obstacle row, from 1). `obstacles` and
+    /// `self_collision` as for `solve`; one of them is needed.
+    #[pyo3(signature = (configs, obstacles=None, self_collision=false))]
+    fn distance<'py>(
+        &self,
+        py: Python<'py>,
+        configs: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        obstacles: Option<Bound<'py, PyAny>>,
+        self_collision: bool,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Vec<LinkPair>)> {
+        if obstacles.is_none() && !self_collision {
+            return Err(err("distance needs obstacles=[...] or self_collision=True"));
+        }
+        let qs = rows(&configs.as_array(), self.rig.dof(), "configs")?;
+        let model = self.collision_model(py, obstacles.as_ref(), self_collision)?.expect("checking is on");
+        let rig = &self.rig;
+        let (d, pairs) = py
+            .detach(|| -> Result<(Vec<f64>, Vec<LinkPair>), String> {
+                let mut k = Kinematics::new(rig);
+                let (mut d, mut pairs) = (Vec::with_capacity(qs.len()), Vec::with_capacity(qs.len()));
+                for (i, q) in qs.iter().enumerate() {
+                    k.update(rig, q).map_err(|e| format!("configs[{i}]: {e}"))?;
+                    let (v, pair) = model.clearance(&k).ok_or("the collision model has no pair")?;
+                    let (a, b) = model.pair_names(pair);
+                    d.push(v);
+                    pairs.push((a.to_owned(), b.to_owned()));
+                }
+                Ok((d, pairs))
+            })
+            .map_err(err)?;
+        Ok((d.into_pyarray(py), pairs))
     }
 
     /// A frame-by-frame tracker from the pose `q0` (kinetik's tracking defaults:
@@ -634,6 +879,83 @@ impl Robot {
 
     fn __repr__(&self) -> String {
         format!("Robot(dof={}, tips={:?})", self.rig.dof(), self.tips.iter().map(|t| t.0.as_str()).collect::<Vec<_>>())
+    }
+}
+
+impl Robot {
+    /// The collision model of `solve` and `distance`, or `None` when checking is off, built as
+    /// `kinetik solve`'s (the CLI's `collide::model`): the URDF's geometry (meshes read now,
+    /// `package://` in the robot's package paths, then the environment's `ROS_PACKAGE_PATH`), the
+    /// obstacles, self pairs less the SRDF's; an error without a URDF or without a pair to check.
+    fn collision_model(
+        &self,
+        py: Python<'_>,
+        obstacles: Option<&Bound<'_, PyAny>>,
+        self_collision: bool,
+    ) -> PyResult<Option<Arc<CollisionModel>>> {
+        if obstacles.is_none() && !self_collision {
+            return Ok(None);
+        }
+        let (Source::Urdf(u), Some((parsed, disabled))) = (&self.source, &self.urdf) else {
+            return Err(err(
+                "collision checking needs the robot's geometry: load it with Robot.from_urdf (built-in rigs have none)",
+            ));
+        };
+        let obstacles = match obstacles {
+            Some(o) => read_obstacles(o)?,
+            None => Vec::new(),
+        };
+        let options = CollisionOptions {
+            package_paths: u.package_paths.clone(),
+            ros_package_path: std::env::var("ROS_PACKAGE_PATH").ok(),
+            self_collision,
+            disabled: disabled.clone(),
+        };
+        let rig = &self.rig;
+        let m = py
+            .detach(|| -> Result<CollisionModel, String> {
+                let from_file;
+                let urdf = match &u.path {
+                    None => parsed,
+                    Some(path) => {
+                        // The file itself, as the CLI loads it: mesh paths relative to its folder
+                        // and messages naming it. It must still hold the robot's text.
+                        let now = std::fs::read_to_string(path)
+                            .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+                        if now != u.text {
+                            return Err(format!(
+                                "{}: the file has changed since the robot was loaded from it (collision checking reads \
+                                 its geometry from the file): load the robot again",
+                                path.display()
+                            ));
+                        }
+                        from_file = kinetik::urdf::load_file(path, &Default::default()).map_err(|e| e.to_string())?;
+                        &from_file
+                    }
+                };
+                CollisionModel::from_urdf(urdf, rig, obstacles, &options).map_err(|e| e.to_string())
+            })
+            .map_err(err)?;
+        if m.pairs().is_empty() {
+            let file = u.path.as_ref().map_or_else(|| "the URDF text".to_owned(), |p| p.display().to_string());
+            return Err(err(format!(
+                "{file}: no pair to check: {} collision bodies on moving links, {} obstacles{}",
+                m.bodies().len(),
+                m.obstacles().len(),
+                if self_collision { ", and no self pair left" } else { "" }
+            )));
+        }
+        if !m.overlapping_at_reference().is_empty() {
+            let names: Vec<String> = m.overlapping_at_reference().iter().map(|(a, b)| format!("{a}–{b}")).collect();
+            let note = format!(
+                "{} self pairs overlap at the zero pose and are not checked (list them in an SRDF to silence this): {}",
+                names.len(),
+                kinetik::kinetik_core::text::clip(&names.join(", "))
+            );
+            let note = std::ffi::CString::new(note.replace('\0', " ")).expect("no NUL");
+            PyErr::warn(py, &py.get_type::<PyUserWarning>(), &note, 1)?;
+        }
+        Ok(Some(Arc::new(m)))
     }
 }
 

@@ -8,6 +8,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -281,3 +282,290 @@ def test_the_dask_reachability_example_runs_on_a_two_worker_cluster():
     local = robot.solve(targets)
     assert np.array_equal(ok, local.success)
     assert ok.sum() >= 1 and np.all(m[ok] > 0) and np.all(m[~ok] == 0)
+
+
+# Collision checking (issue 17): kinetik-collision's test arm in the shelf scene of the CLI's
+# tests/collision.rs; the reference is the `kinetik` binary (solve and distance).
+
+ARM = REPO / "crates" / "kinetik-collision" / "tests" / "data" / "arm"
+
+# A shelf (boards, sides, back) and the floor, as in crates/kinetik-cli/tests/collision.rs.
+SCENE = """shape,x,y,z,qw,qx,qy,qz,sx,sy,sz
+box,0.55,0,0.0,1,0,0,0,0.3,0.8,0.02
+box,0.55,0,0.3,1,0,0,0,0.3,0.8,0.02
+box,0.55,0,0.6,1,0,0,0,0.3,0.8,0.02
+box,0.55,0.4,0.3,1,0,0,0,0.3,0.02,0.62
+box,0.55,-0.4,0.3,1,0,0,0,0.3,0.02,0.62
+box,0.71,0,0.3,1,0,0,0,0.02,0.8,0.62
+halfspace,0,0,-0.03,1,0,0,0,0,0,0
+"""
+
+# Configurations reaching into the shelf's compartments (the CLI test's REACH); their tool poses
+# are targets inside the shelf.
+REACH = np.array(
+    [
+        [-2.8429671144184208, 4.441707817658166, -1.3252267029230074, -3.1220969403547483, -5.211277487766433, 2.553420867556346],
+        [-6.076366932896873, 5.100360819147491, 1.1409279921796873, -0.1129651635043123, 1.0798745163578012, -0.9040704733595097],
+        [-0.48533278162506566, -0.9775053789509611, 0.8683770928713201, -0.09968946421436176, 5.563091280829537, 4.355411069222175],
+    ]
+)
+
+SHAPE_CODES = {"sphere": 0, "box": 1, "capsule": 2, "cylinder": 3, "halfspace": 4}
+
+
+def scene_rows():
+    """The scene as a list of rows [shape, x, ..., sz]."""
+    return [[r[0]] + [float(v) for v in r[1:]] for r in (line.split(",") for line in SCENE.splitlines()[1:])]
+
+
+def scene_array():
+    """The scene as an N x 11 float array, the shape column as a code."""
+    return np.array([[SHAPE_CODES[r[0]]] + r[1:] for r in scene_rows()])
+
+
+def arm_robot(**kw):
+    return kinetik.Robot.from_urdf(ARM / "arm.urdf", tips=["tool0"], base="base_link", srdf=ARM / "arm.srdf", package_paths=[ARM], **kw)
+
+
+@pytest.fixture(scope="module")
+def arm():
+    return arm_robot()
+
+
+def arm_cli_args(tmp_path, obstacles=True, self_collision=True):
+    args = ["--urdf", ARM / "arm.urdf", "--base", "base_link", "--tip", "tool0", "--package-path", ARM]
+    if obstacles:
+        (tmp_path / "scene.csv").write_text(SCENE)
+        args += ["--obstacles", tmp_path / "scene.csv"]
+    if self_collision:
+        args += ["--self-collision", "--srdf", ARM / "arm.srdf"]
+    return args
+
+
+def arm_targets(arm):
+    """The shelf reaches and a few seeded configurations' poses (some of them colliding)."""
+    return arm.fk(np.vstack([REACH, random_q(arm, 5, 17)]))
+
+
+def same_distance(a, b):
+    """Whether two `distance` results are equal: the clearances bit for bit, and the pairs."""
+    return np.array_equal(a[0], b[0]) and a[1] == b[1]
+
+
+def save_csv(path, a, header):
+    np.savetxt(path, a, delimiter=",", header=",".join(header), comments="", fmt="%.17g")
+
+
+@pytest.mark.parametrize("mode", ["obstacles", "self", "both"])
+def test_collision_solve_same_output_as_the_cli(arm, tmp_path, mode):
+    obstacles, self_collision = mode in ("obstacles", "both"), mode in ("self", "both")
+    targets = arm_targets(arm)
+    t = tmp_path / "t.csv"
+    save_csv(t, targets, ["x", "y", "z", "qw", "qx", "qy", "qz"])
+    out = tmp_path / "o.csv"
+    cmd = [kinetik_bin(), "solve", *arm_cli_args(tmp_path, obstacles, self_collision), "--targets", t, "--out", out, "--restarts", "10"]
+    subprocess.run(cmd, check=True, capture_output=True)
+    cli = np.genfromtxt(out, delimiter=",", names=True)
+    sol = arm.solve(
+        np.loadtxt(t, delimiter=",", skiprows=1),
+        restarts=10,
+        threads=2,
+        obstacles=scene_rows() if obstacles else None,
+        self_collision=self_collision,
+    )
+    q_cli = np.array([cli[f"q{i}"] for i in range(6)]).T
+    assert np.array_equal(q_cli, sol.q), "the CLI and Python solved differently"
+    assert np.array_equal(cli["success"].astype(bool), sol.success)
+    assert np.array_equal(cli["iterations"].astype(np.int64), sol.iterations)
+    assert sol.min_dist.dtype == np.float64 and np.array_equal(cli["min_dist"], sol.min_dist)
+    # A success has no overlap of kinetik's geometry; in the shelf some rows miss.
+    assert np.all(sol.min_dist[sol.success] >= 0) and sol.success.any()
+    assert sol.success.all() != obstacles
+
+
+def test_collision_tracking_same_output_as_the_cli(arm, tmp_path):
+    path = np.array([REACH[0] + 0.01 * k for k in range(8)])
+    t = tmp_path / "t.csv"
+    save_csv(t, arm.fk(path), ["x", "y", "z", "qw", "qx", "qy", "qz"])
+    out = tmp_path / "o.csv"
+    cmd = [kinetik_bin(), "solve", *arm_cli_args(tmp_path), "--targets", t, "--out", out, "--init", "previous", "--restarts", "5"]
+    subprocess.run(cmd, check=True, capture_output=True)
+    cli = np.genfromtxt(out, delimiter=",", names=True)
+    sol = arm.solve(np.loadtxt(t, delimiter=",", skiprows=1), init="previous", restarts=5, obstacles=scene_rows(), self_collision=True)
+    assert np.array_equal(np.array([cli[f"q{i}"] for i in range(6)]).T, sol.q)
+    assert np.array_equal(cli["min_dist"], sol.min_dist)
+    assert np.array_equal(cli["success"].astype(bool), sol.success)
+
+
+@pytest.mark.parametrize("mode", ["obstacles", "self", "both"])
+def test_distance_equals_the_cli(arm, tmp_path, mode):
+    obstacles, self_collision = mode in ("obstacles", "both"), mode in ("self", "both")
+    qs = np.vstack([REACH, random_q(arm, 40, 18)])
+    c = tmp_path / "q.csv"
+    save_csv(c, qs, [f"q{i}" for i in range(6)])
+    out = tmp_path / "d.csv"
+    cmd = [kinetik_bin(), "distance", *arm_cli_args(tmp_path, obstacles, self_collision), "--configs", c, "--out", out]
+    subprocess.run(cmd, check=True, capture_output=True)
+    lines = out.read_text().splitlines()
+    assert lines[0] == "min_dist,link_a,link_b"
+    cli = [line.split(",") for line in lines[1:]]
+    d, pairs = arm.distance(np.loadtxt(c, delimiter=",", skiprows=1), obstacles=scene_rows() if obstacles else None, self_collision=self_collision)
+    assert d.shape == (len(qs),) and d.dtype == np.float64
+    assert np.array_equal(np.array([float(r[0]) for r in cli]), d)
+    assert pairs == [(r[1], r[2]) for r in cli]
+    assert (d < 0).any() and (d > 0).any()  # the seeded configurations include overlaps
+    if obstacles:
+        assert any(b.startswith("obstacle ") for _, b in pairs)
+    # The distance of solve's solutions is the min_dist solve reports (two code paths).
+    if mode == "both":
+        sol = arm.solve(arm.fk(REACH), restarts=5, obstacles=scene_rows(), self_collision=True)
+        assert np.array_equal(arm.distance(sol.q, obstacles=scene_rows(), self_collision=True)[0], sol.min_dist)
+
+
+def test_obstacle_list_and_array_forms_agree(arm):
+    targets = arm_targets(arm)
+    rows, a = scene_rows(), scene_array()
+    by_list = arm.solve(targets, restarts=5, obstacles=rows, self_collision=True)
+    by_array = arm.solve(targets, restarts=5, obstacles=a, self_collision=True)
+    by_fortran = arm.solve(targets, restarts=5, obstacles=np.asfortranarray(a), self_collision=True)
+    mixed = [[SHAPE_CODES[r[0]]] + r[1:] for r in rows]  # a list with codes
+    by_codes = arm.solve(targets, restarts=5, obstacles=mixed, self_collision=True)
+    for s in [by_array, by_fortran, by_codes]:
+        assert np.array_equal(by_list.q, s.q) and np.array_equal(by_list.min_dist, s.min_dist)
+        assert np.array_equal(by_list.success, s.success) and np.array_equal(by_list.iterations, s.iterations)
+    qs = random_q(arm, 20, 19)
+    assert same_distance(arm.distance(qs, obstacles=rows), arm.distance(qs, obstacles=a))
+    assert same_distance(arm.distance(qs, obstacles=rows, self_collision=True), arm.distance(qs, obstacles=mixed, self_collision=True))
+
+
+def test_collision_checking_off_has_no_min_dist(arm):
+    sol = arm.solve(arm.fk(REACH), restarts=2)
+    assert sol.min_dist is None
+    on = arm.solve(arm.fk(REACH), restarts=2, obstacles=[["sphere", 5, 5, 5, 1, 0, 0, 0, 0.1, 0, 0]])
+    assert on.min_dist.shape == (3,) and np.all(on.min_dist > 4)  # a far sphere: every row clear
+    # The margin is the solve's aim (success needs only no overlap): a wider one keeps the
+    # solutions further from the shelf.
+    narrow = arm.solve(arm.fk(REACH), restarts=5, obstacles=scene_rows())
+    wide = arm.solve(arm.fk(REACH), restarts=5, obstacles=scene_rows(), margin=0.02)
+    assert np.all(wide.min_dist > narrow.min_dist) and np.median(wide.min_dist) > 0.015, (narrow.min_dist, wide.min_dist)
+
+
+BAD_ROW = ["box", 0.5, 0, 0.3, 1, 0, 0, 0, 0.1, 0.1, 0.1]
+
+
+def bad(col, value):
+    r = list(BAD_ROW)
+    r[col] = value
+    return [BAD_ROW, r]
+
+
+@pytest.mark.parametrize(
+    "obstacles, needles",
+    [
+        (bad(0, "cone"), ["obstacles[1], column `shape`", "unknown shape `cone`", "sphere, box"]),
+        (bad(3, "x"), ["obstacles[1], column `z`", "'x' is not a number"]),
+        (bad(3, None), ["obstacles[1], column `z`", "None is not a number"]),
+        (bad(3, 1e300), ["obstacles[1], column `z`", "beyond"]),
+        (bad(4, 0), ["obstacles[1], column `qw`", "quaternion"]),
+        ([["sphere", 0, 0, 0, 1, 0, 0, 0, -1, 0, 0]], ["obstacles[0], column `sx`", "radius", "> 0"]),
+        ([["box", 0, 0, 0, 1, 0, 0, 0, 1, 0, 1]], ["obstacles[0], column `sy`"]),
+        ([["sphere", 0, 0, 0, 1, 0, 0, 0, np.inf, 0, 0]], ["obstacles[0], column `sx`", "finite"]),
+        ([["sphere", 0, 0, 0, 1, 0, 0, 0, np.nan, 0, 0]], ["obstacles[0], column `sx`", "finite"]),
+        ([BAD_ROW, BAD_ROW[:10]], ["obstacles[1]", "11 values", "got 10 values"]),
+        ([BAD_ROW, "box"], ["obstacles[1]", "11 values"]),
+        ([BAD_ROW, 3.0], ["obstacles[1]", "11 values"]),
+        ("box", ["obstacles", "got a str"]),
+        (5, ["obstacles", "rows"]),
+        (np.zeros((2, 10)), ["obstacles", "N × 11", "(2, 10)"]),
+        (np.zeros(11), ["obstacles", "N × 11", "(11,)"]),
+        (np.array([[7, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1.0]]), ["obstacles[0], column `shape`", "shape code 7", "0 sphere", "4 halfspace"]),
+        (np.array([[1.5, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1.0]]), ["obstacles[0], column `shape`", "shape code 1.5"]),
+        (np.array([[0, 0, 0, 0, 1, 0, 0, 0, -1, 1, 1.0]]), ["obstacles[0], column `sx`", "radius"]),
+        ([[None] + BAD_ROW[1:]], ["obstacles[0], column `shape`", "shape name", "code 0–4"]),
+    ],
+)
+def test_bad_obstacle_rows_name_the_row_and_column(arm, obstacles, needles):
+    for call in [lambda: arm.solve(arm.fk(REACH[:1]), obstacles=obstacles), lambda: arm.distance(REACH, obstacles=obstacles)]:
+        with pytest.raises(kinetik.Error) as e:
+            call()
+        for n in needles:
+            assert n in str(e.value), str(e.value)
+
+
+def test_bad_collision_inputs_raise(arm, panda, tmp_path):
+    t = arm.fk(REACH[:1])
+    with pytest.raises(kinetik.Error, match="needs the robot's geometry"):
+        panda.solve(panda.fk(np.zeros(7)), obstacles=scene_rows())
+    with pytest.raises(kinetik.Error, match="needs the robot's geometry"):
+        panda.solve(panda.fk(np.zeros(7)), self_collision=True)
+    with pytest.raises(kinetik.Error, match="needs the robot's geometry"):
+        panda.distance(np.zeros(7), obstacles=scene_rows())
+    with pytest.raises(kinetik.Error, match="distance needs obstacles"):
+        arm.distance(REACH)
+    with pytest.raises(kinetik.Error, match="configs\\[0, 1\\]"):
+        arm.distance([[0, np.nan, 0, 0, 0, 0]], self_collision=True)
+    for m in [-1.0, np.nan, 2e3]:
+        with pytest.raises(kinetik.Error, match="margin"):
+            arm.solve(t, obstacles=scene_rows(), margin=m)
+    # No pair to check: no obstacle row and no self-collision, or a URDF without geometry.
+    with pytest.raises(kinetik.Error, match="no pair to check"):
+        arm.solve(t, obstacles=[])
+    bare = kinetik.Robot.from_urdf_string(
+        '<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/>'
+        '<child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+        tips=["b"],
+    )
+    with pytest.raises(kinetik.Error, match="the URDF text: no pair to check: 0 collision bodies"):
+        bare.distance(np.zeros(1), self_collision=True)
+    # A missing mesh: the URDF file and the line of its <collision> element, the paths tried.
+    text = (ARM / "arm.urdf").read_text()
+    (tmp_path / "arm.urdf").write_text(text)
+    line = 1 + text.splitlines().index('    <collision name="base_shell">')
+    lonely = kinetik.Robot.from_urdf(tmp_path / "arm.urdf", tips=["tool0"], base="base_link", package_paths=[tmp_path])
+    with pytest.raises(kinetik.Error) as e:
+        lonely.solve(t, obstacles=scene_rows())
+    m = str(e.value)
+    assert f"arm.urdf:{line}:" in m and "link `base_link`" in m and "base.stl" in m and "not found" in m and str(tmp_path) in m, m
+    # A URDF changed since the robot was loaded: its geometry would not be the robot's.
+    (tmp_path / "arm.urdf").write_text(text + "\n")
+    with pytest.raises(kinetik.Error, match="has changed"):
+        lonely.distance(REACH, self_collision=True)
+    # An SRDF naming a link the URDF lacks, or missing.
+    x = tmp_path / "x.srdf"
+    x.write_text('<robot name="r">\n<disable_collisions link1="base_link" link2="nope"/>\n</robot>\n')
+    with pytest.raises(kinetik.Error) as e:
+        kinetik.Robot.from_urdf(ARM / "arm.urdf", tips=["tool0"], srdf=x)
+    assert "x.srdf" in str(e.value) and "nope" in str(e.value) and "line 2" in str(e.value), str(e.value)
+    with pytest.raises(kinetik.Error, match="cannot read SRDF"):
+        kinetik.Robot.from_urdf_string(text, tips=["tool0"], srdf=tmp_path / "missing.srdf")
+
+
+def test_urdf_text_resolves_relative_meshes_in_the_current_directory(arm, tmp_path, monkeypatch):
+    text = (ARM / "arm.urdf").read_text()
+    robot = kinetik.Robot.from_urdf_string(text, tips=["tool0"], base="base_link", srdf=ARM / "arm.srdf", package_paths=[ARM])
+    monkeypatch.chdir(tmp_path)  # wrist_2.stl is named relative to the file's folder
+    with pytest.raises(kinetik.Error) as e:
+        robot.distance(REACH, self_collision=True)
+    assert "wrist_2.stl" in str(e.value) and "not found" in str(e.value), str(e.value)
+    # A robot from the file reads them relative to the file's folder, from any directory.
+    qs = random_q(arm, 20, 20)
+    from_file = arm.distance(qs, obstacles=scene_rows(), self_collision=True)
+    monkeypatch.chdir(ARM)
+    assert same_distance(from_file, robot.distance(qs, obstacles=scene_rows(), self_collision=True))
+
+
+def test_collision_robots_pickle_with_srdf_and_package_paths(arm, tmp_path, monkeypatch):
+    back = pickle.loads(pickle.dumps(arm))
+    monkeypatch.chdir(tmp_path)  # the state holds absolute paths
+    targets = arm.fk(REACH)
+    a = arm.solve(targets, restarts=5, obstacles=scene_array(), self_collision=True)
+    b = back.solve(targets, restarts=5, obstacles=scene_array(), self_collision=True)
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.min_dist, b.min_dist)
+    # Without the SRDF the always-overlapping pair base_link–upper_arm_link is left out with a
+    # warning (the CLI's note); the SRDF, kept in the pickle, disables it.
+    plain = kinetik.Robot.from_urdf(ARM / "arm.urdf", tips=["tool0"], base="base_link", package_paths=[ARM])
+    with pytest.warns(UserWarning, match="overlap at the zero pose.*base_link–upper_arm_link"):
+        plain.distance(REACH, self_collision=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        back.distance(REACH, self_collision=True)

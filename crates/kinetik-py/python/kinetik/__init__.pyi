@@ -1,12 +1,20 @@
 """Type stubs for kinetik (the Rust extension module kinetik._kinetik)."""
 
 from os import PathLike
-from typing import Optional, Sequence, Tuple, Union
+from typing import List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
+StrPath = Union[str, PathLike[str]]
+ObstacleRow = Sequence[Union[str, float]]
+"""``[shape, x, y, z, qw, qx, qy, qz, sx, sy, sz]``: shape ``"sphere"`` (sx = radius), ``"box"``
+(sx, sy, sz = full sides), ``"capsule"`` or ``"cylinder"`` (sx = radius, sy = length along
+local z), ``"halfspace"`` (the plane through x, y, z; free side local +z), or its code 0-4."""
+Obstacles = Union[Sequence[ObstacleRow], ArrayLike]
+"""A list of obstacle rows, or an N x 11 numeric array whose shape column is a code: 0 sphere,
+1 box, 2 capsule, 3 cylinder, 4 halfspace."""
 __version__: str
 
 class Error(ValueError):
@@ -27,6 +35,9 @@ class Solution:
     """Iterations over all attempts."""
     solve_ns: npt.NDArray[np.int64]
     """Wall time of each row's solve, in nanoseconds."""
+    min_dist: Optional[npt.NDArray[np.float64]]
+    """With collision checking: the smallest clearance of kinetik's geometry at each row's
+    solution (m; negative where it overlaps). ``None`` without collision checking."""
 
 class RobotTracker:
     """Frame-by-frame IK (eq. 23), warm-started from the last solution."""
@@ -51,11 +62,28 @@ class Robot:
     limits: npt.NDArray[np.float64]
     """Joint limits, dof x 2 (lower, upper; +-inf where unlimited)."""
     @staticmethod
-    def from_urdf(path: Union[str, PathLike[str]], tips: Sequence[str], base: Optional[str] = None) -> "Robot":
-        """A robot from a URDF file: the chains from ``base`` (default: the root link) to the tips."""
+    def from_urdf(
+        path: StrPath,
+        tips: Sequence[str],
+        base: Optional[str] = None,
+        srdf: Optional[StrPath] = None,
+        package_paths: Optional[Sequence[StrPath]] = None,
+    ) -> "Robot":
+        """A robot from a URDF file: the chains from ``base`` (default: the root link) to the tips.
+        ``srdf``: an SRDF file whose ``<disable_collisions>`` pairs self-collision checking skips.
+        ``package_paths``: folders ``package://PKG/...`` meshes resolve in (as ``DIR/PKG/...``),
+        before ``ROS_PACKAGE_PATH``. Relative mesh paths resolve against the file's folder."""
     @staticmethod
-    def from_urdf_string(text: str, tips: Sequence[str], base: Optional[str] = None) -> "Robot":
-        """A robot from URDF text."""
+    def from_urdf_string(
+        text: str,
+        tips: Sequence[str],
+        base: Optional[str] = None,
+        srdf: Optional[StrPath] = None,
+        package_paths: Optional[Sequence[StrPath]] = None,
+    ) -> "Robot":
+        """A robot from URDF text; ``srdf`` (a file) and ``package_paths`` as for ``from_urdf``.
+        Relative mesh paths in the text resolve against the current directory when collision
+        checking reads them."""
     @staticmethod
     def builtin(name: str, tips: Optional[Sequence[str]] = None) -> "Robot":
         """A built-in rig: ``two-limb``, ``panda``, ``ur5``, ``humanoid`` or ``chain-N``."""
@@ -74,10 +102,21 @@ class Robot:
         solver: str = "lm",
         max_iters: int = 100,
         time_budget_ms: Optional[float] = None,
+        obstacles: Optional[Obstacles] = None,
+        self_collision: bool = False,
+        margin: float = 0.005,
     ) -> Solution:
         """Batch IK as ``kinetik solve`` does it. ``targets``: (m, 7 x tips) for pose goals or
         (m, 3 x tips) for ``goal="position"``. ``init``: "zero" (default), "mid", "previous" or an
-        array (dof,) or (m, dof)."""
+        array (dof,) or (m, dof). With ``obstacles`` or ``self_collision=True`` (URDF robots),
+        as ``kinetik solve --obstacles/--self-collision --margin``: the clearance term keeps
+        ``margin`` (m), success also needs no overlap, and ``Solution.min_dist`` is set."""
+    def distance(
+        self, configs: ArrayLike, obstacles: Optional[Obstacles] = None, self_collision: bool = False
+    ) -> Tuple[npt.NDArray[np.float64], List[Tuple[str, str]]]:
+        """As ``kinetik distance``: per configuration (dof,) or (m, dof), the smallest clearance
+        of kinetik's geometry (m) and its pair ``(link_a, link_b)``, link_b a link or
+        ``"obstacle N"`` (the N-th obstacle row, from 1)."""
     def tracker(
         self, q0: ArrayLike, goal: str = "pose", solver: str = "lm", pos_tol: float = 1e-4, rot_tol: float = 1e-3
     ) -> RobotTracker:
