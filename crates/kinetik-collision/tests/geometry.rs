@@ -176,3 +176,38 @@ fn closed_form_cases() {
     let d = capsule_obstacle(&cap([0.0, 2.0, 2.0], [0.0, 0.0, 3.0], 0.1), &plane).distance;
     assert!((d - (2.0 / 2f64.sqrt() - 0.1)).abs() < 1e-12, "{d}");
 }
+
+/// Prints the time per query of kinetik's capsule distances and parry's on the same pairs (the
+/// measurement behind using specialised code in the clearance term; docs/benchmarks.md,
+/// "Collision"). By hand: `cargo test --release -p kinetik-collision --test geometry
+/// speed_against_parry -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn speed_against_parry() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    let cases: Vec<(Capsule, Obstacle)> =
+        (0..2000).map(|_| (capsule(), obstacle()).new_tree(&mut runner).unwrap().current()).collect();
+    let parry: Vec<_> = cases.iter().map(|(c, o)| (parry_capsule(c), parry_obstacle(o))).collect();
+    for round in 0..3 {
+        let t = std::time::Instant::now();
+        let mut sum = 0.0;
+        for _ in 0..50 {
+            for (c, o) in &cases {
+                sum += capsule_obstacle(c, o).distance;
+            }
+        }
+        let ours = t.elapsed().as_nanos() as f64 / (50.0 * cases.len() as f64);
+        let t = std::time::Instant::now();
+        for _ in 0..50 {
+            for ((cap, at), (shape, pose)) in &parry {
+                // The obstacle first (see parry_signed); contact gives the signed distance.
+                let c = query::contact(pose, shape.as_ref(), at, cap.as_ref(), 10.0).unwrap();
+                sum += c.map_or(0.0, |c| c.dist);
+            }
+        }
+        let theirs = t.elapsed().as_nanos() as f64 / (50.0 * cases.len() as f64);
+        println!("round {round}: kinetik {ours:.0} ns, parry contact {theirs:.0} ns per query ({sum:.1})");
+    }
+}
