@@ -287,7 +287,7 @@ impl CollisionModel {
     }
 }
 
-/// Bodies placed in the base frame once per sweep (kept on the stack for up to [`CACHE`]).
+/// Bodies placed in the base frame once per sweep (kept on the stack for up to 48 bodies).
 pub struct Placed<'a> {
     model: &'a CollisionModel,
     k: &'a Kinematics,
