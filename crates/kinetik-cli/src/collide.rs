@@ -134,9 +134,9 @@ pub(crate) fn model(
     }
     if !m.overlapping_at_reference().is_empty() && !crate::progress::quiet() {
         let names: Vec<String> = m.overlapping_at_reference().iter().map(|(a, b)| format!("{a}–{b}")).collect();
+        let (n, pairs) = (names.len(), if names.len() == 1 { "pair overlaps" } else { "pairs overlap" });
         eprintln!(
-            "note: {} self pairs overlap at the zero pose and are not checked (list them in an SRDF to silence this): {}",
-            names.len(),
+            "note: {n} self {pairs} at the zero pose and not checked (list them in an SRDF to silence this): {}",
             excerpt(&names.join(", "))
         );
     }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use kinetik_core::text::clip;
+use kinetik_core::text::{clip, clip_to};
 
 /// Why a collision model could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -25,7 +25,12 @@ pub enum CollisionError {
 
 /// A `<mesh>` file that is missing or cannot be read: where, and what was tried.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}: link `{}`: mesh `{}`: {reason} (tried: {})", clip(link), clip(filename), tried_list(tried))]
+#[error(
+    "{file}:{line}: link `{}`: mesh `{}`: {reason} (tried: {})",
+    clip(link),
+    clip_to(filename, 256, 240),
+    tried_list(tried)
+)]
 pub struct MeshError {
     /// The URDF file.
     pub file: String,
@@ -41,9 +46,15 @@ pub struct MeshError {
     pub reason: String,
 }
 
+/// The paths tried, each cut to 256 characters, at most 8 of them (and how many more).
 fn tried_list(tried: &[PathBuf]) -> String {
     if tried.is_empty() {
         return "nothing".into();
     }
-    tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+    let mut s: Vec<String> =
+        tried.iter().take(8).map(|p| clip_to(&p.display().to_string(), 256, 240).into_owned()).collect();
+    if tried.len() > 8 {
+        s.push(format!("and {} more", tried.len() - 8));
+    }
+    s.join(", ")
 }

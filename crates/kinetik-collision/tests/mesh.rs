@@ -61,3 +61,22 @@ fn package_names_resolve_in_order() {
     assert_eq!(candidates("file:///x/m.stl", Path::new("/u"), &pp, None), [PathBuf::from("/x/m.stl")]);
     assert!(candidates("package://pkg/m.stl", Path::new("/u"), &[], None).is_empty());
 }
+
+/// A missing mesh's message quotes its whole file name (a real `package://` path is 50–100
+/// characters; cut at 48, the file name itself was lost), and every path tried.
+#[test]
+fn a_missing_mesh_names_its_whole_path() {
+    let name = "package://some_robot_description/meshes/arm_v2/collision/forearm_link_simplified.stl";
+    let urdf = format!(
+        r#"<robot name="r"><link name="base"/><link name="arm"><collision><geometry><mesh filename="{name}"/></geometry></collision></link>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#
+    );
+    let u = kinetik_urdf::parse_str(&urdf, &Default::default()).unwrap();
+    let rig = u.chain("base", "arm").unwrap();
+    let options =
+        kinetik_collision::CollisionOptions { package_paths: vec![PathBuf::from("/nowhere")], ..Default::default() };
+    let e = kinetik_collision::CollisionModel::from_urdf(&u, &rig, vec![], &options).unwrap_err().to_string();
+    assert!(e.contains(name), "{e}");
+    assert!(e.contains("/nowhere/some_robot_description/meshes/arm_v2/collision/forearm_link_simplified.stl"), "{e}");
+    assert!(e.contains("link `arm`") && e.contains(":1:"), "{e}");
+}
