@@ -36,6 +36,8 @@ pub struct LsqBuffers {
     pub trial: Vec<f64>,
     /// Whether `ws` holds the Jacobian at `q` (else only r and the frames).
     ws_has_jacobian: bool,
+    /// Whether `trial_ws` holds J too (trials of problems with required terms, below).
+    trial_has_jacobian: bool,
     /// The rig whose frames at `q` are in `ws`, if they are: set when an attempt ends, so the
     /// next solve from that same θ (a tracker's next frame) skips its first FK. Holding the
     /// `Arc` makes pointer equality a sound identity test (the rig is immutable).
@@ -59,6 +61,7 @@ impl LsqBuffers {
             q: Vec::with_capacity(n),
             trial: vec![0.0; n],
             ws_has_jacobian: false,
+            trial_has_jacobian: false,
             frames_of: None,
             frames_valid: false,
             rows: p.residual_dim(),
@@ -69,13 +72,17 @@ impl LsqBuffers {
     pub fn accept(&mut self) {
         std::mem::swap(&mut self.ws, &mut self.trial_ws);
         std::mem::swap(&mut self.q, &mut self.trial);
-        self.ws_has_jacobian = false;
+        self.ws_has_jacobian = self.trial_has_jacobian;
     }
 
-    /// Evaluates the residual at `trial` into `trial_ws` (FK and r, no Jacobian), counted, and
-    /// returns its cost.
+    /// Evaluates the residual at `trial` into `trial_ws` (FK and r), counted, and returns its
+    /// cost. With [required](kinetik_core::Term::required) terms the Jacobian comes too: their
+    /// distance queries are most of an evaluation, and most trials are accepted, so computing J
+    /// with r saves the second pass an accepted step would need (docs/benchmarks.md,
+    /// "Collision").
     pub fn evaluate_trial(&mut self, p: &mut Counted<'_>) -> f64 {
-        p.evaluate(&self.trial, &mut self.trial_ws, false)
+        self.trial_has_jacobian = p.problem().has_required_terms();
+        p.evaluate(&self.trial, &mut self.trial_ws, self.trial_has_jacobian)
     }
 
     /// `‖trial − q‖`.
