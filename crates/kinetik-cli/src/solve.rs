@@ -47,28 +47,39 @@ pub fn fk(args: &RigArgs, configs: &Path, out: &Path) -> Result<(), CliError> {
         })
         .collect();
     let mut w = CsvOut::create("--out", out, &inputs, &header)?;
-    let mut k = Kinematics::new(rig);
     let mut row = Vec::with_capacity(7 * loaded.tips.len());
+    each_config(&mut stream, rig, |k| {
+        row.clear();
+        for (_, tip) in &loaded.tips {
+            let x = k.frame(*tip);
+            let (t, r) = (x.translation.vector, x.rotation.quaternion());
+            for v in [t.x, t.y, t.z, r.w, r.i, r.j, r.k] {
+                row.push(finite(v)?);
+            }
+        }
+        w.row(&row)
+    })?;
+    w.finish()
+}
+
+/// FK of every configuration row of `stream` (columns q0..), streamed a chunk at a time, then
+/// `f` on its frames; a bad row is an error naming its file and line.
+fn each_config(
+    stream: &mut CsvStream,
+    rig: &kinetik::Rig,
+    mut f: impl FnMut(&Kinematics) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    let mut k = Kinematics::new(rig);
     loop {
         let table = stream.next_table(CHUNK_ROWS)?;
         if table.len() == 0 {
-            break;
+            return Ok(());
         }
         for (r, q) in table.joint_values(rig.dof())?.iter().enumerate() {
-            let at = |e: &dyn std::fmt::Display| CliError::input(format!("{}:{}: {e}", table.path(), table.line(r)));
-            k.update(rig, q).map_err(|e| at(&e))?;
-            row.clear();
-            for (_, tip) in &loaded.tips {
-                let x = k.frame(*tip);
-                let (t, r) = (x.translation.vector, x.rotation.quaternion());
-                for v in [t.x, t.y, t.z, r.w, r.i, r.j, r.k] {
-                    row.push(finite(v)?);
-                }
-            }
-            w.row(&row)?;
+            k.update(rig, q).map_err(|e| CliError::input(format!("{}:{}: {e}", table.path(), table.line(r))))?;
+            f(&k)?;
         }
     }
-    w.finish()
 }
 
 /// `kinetik distance`: the smallest clearance of kinetik's geometry and its pair, per
@@ -93,20 +104,11 @@ pub fn distance(a: &DistanceArgs) -> Result<(), CliError> {
     stream.header_table().joint_values(rig.dof())?;
     let header: Vec<String> = ["min_dist", "link_a", "link_b"].map(String::from).to_vec();
     let mut w = CsvOut::create("--out", &a.out, &inputs, &header)?;
-    let mut k = Kinematics::new(rig);
-    loop {
-        let table = stream.next_table(CHUNK_ROWS)?;
-        if table.len() == 0 {
-            break;
-        }
-        for (r, q) in table.joint_values(rig.dof())?.iter().enumerate() {
-            let at = |e: &dyn std::fmt::Display| CliError::input(format!("{}:{}: {e}", table.path(), table.line(r)));
-            k.update(rig, q).map_err(|e| at(&e))?;
-            let (d, pair) = model.clearance(&k).expect("the model has pairs");
-            let (la, lb) = model.pair_names(pair);
-            w.row(&[finite(d)?, la.to_owned(), lb.to_owned()])?;
-        }
-    }
+    each_config(&mut stream, rig, |k| {
+        let (d, pair) = model.clearance(k).expect("the model has pairs");
+        let (la, lb) = model.pair_names(pair);
+        w.row(&[finite(d)?, la.to_owned(), lb.to_owned()])
+    })?;
     w.finish()
 }
 

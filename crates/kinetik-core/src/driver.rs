@@ -201,11 +201,7 @@ pub fn drive<M: Method + ?Sized>(
     check_q(problem.rig(), q0)?;
     method.prepare(problem, attempt.repeat)?;
     report.reset(method.name());
-    let q = method.start_point();
-    q.clear();
-    q.extend_from_slice(q0);
-    problem.bounds().project(q);
-    method.start_frames(problem);
+    restart_at(method, q0, problem);
     let options = method.options().clone(); // no heap data: no allocation
     let stop = StopRule::new(&options, attempt.started);
     // The goal test reads frames only, so it comes first: a start that already meets the goals
@@ -236,18 +232,10 @@ pub fn drive<M: Method + ?Sized>(
             let (t, it, _) = iterate(&mut driven, fs, 0, &stop, &mut stagnation, history);
             done = it;
             if t == Termination::NumericalFailure {
-                let start = method.start_point();
-                start.clear();
-                start.extend_from_slice(q0);
-                problem.bounds().project(start);
+                restart_at(method, q0, problem);
             } else {
-                report.q.clear();
-                report.q.extend_from_slice(method.q());
-                let start = method.start_point();
-                start.clear();
-                start.extend_from_slice(&report.q);
+                restart_here(method, &mut report.q, problem);
             }
-            method.start_frames(problem);
         }
         counted.mask = Mask::All;
     }
@@ -279,12 +267,7 @@ pub fn drive<M: Method + ?Sized>(
         && !matches!(termination, Termination::GoalTolerance | Termination::NumericalFailure | Termination::TimeBudget)
         && !stop.goals_met(problem, method.q(), &method.workspace().kinematics);
     if goal_stage {
-        report.q.clear();
-        report.q.extend_from_slice(method.q());
-        let start = method.start_point();
-        start.clear();
-        start.extend_from_slice(&report.q);
-        method.start_frames(problem);
+        restart_here(method, &mut report.q, problem);
         counted.mask = Mask::GoalsAndRequired;
         let f1 = method.start_cost(&mut counted, true);
         // An attempt that stagnated because the secondary terms held the goals off gets here
@@ -306,11 +289,7 @@ pub fn drive<M: Method + ?Sized>(
             && !matches!(termination, Termination::NumericalFailure | Termination::TimeBudget)
             && !stop.goals_met(problem, method.q(), &method.workspace().kinematics);
         if retry {
-            let start = method.start_point();
-            start.clear();
-            start.extend_from_slice(q0);
-            problem.bounds().project(start);
-            method.start_frames(problem);
+            restart_at(method, q0, problem);
             let f2 = method.start_cost(&mut counted, true);
             let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
             let history = options.record_history.then_some(&mut report.history);
@@ -323,10 +302,7 @@ pub fn drive<M: Method + ?Sized>(
                 report.q.clear();
                 report.q.extend_from_slice(method.q());
             } else {
-                let start = method.start_point();
-                start.clear();
-                start.extend_from_slice(&report.q);
-                method.start_frames(problem);
+                restart_at(method, &report.q, problem);
             }
         }
         // The report's cost is the whole problem's, at the point the stage ended.
@@ -340,6 +316,24 @@ pub fn drive<M: Method + ?Sized>(
     report.finish_evaluated(problem, method.q(), f, method.workspace(), attempt.started);
     method.end(problem);
     Ok(())
+}
+
+/// Makes the method's current point its start again (frames included), through `scratch` (the
+/// start buffer and the current point are the method's own, so one cannot be copied into the
+/// other directly): how the driver's stages continue from where the last one ended.
+fn restart_here<M: Method + ?Sized>(method: &mut M, scratch: &mut Vec<f64>, problem: &Problem) {
+    scratch.clear();
+    scratch.extend_from_slice(method.q());
+    restart_at(method, scratch, problem);
+}
+
+/// Makes `q`, clamped into the bounds, the method's start (frames included).
+fn restart_at<M: Method + ?Sized>(method: &mut M, q: &[f64], problem: &Problem) {
+    let start = method.start_point();
+    start.clear();
+    start.extend_from_slice(q);
+    problem.bounds().project(start);
+    method.start_frames(problem);
 }
 
 /// A [`Method`] seen as an [`Iterate`]: its goal test reads the method's frames.
