@@ -23,10 +23,7 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 
 /// Writes `xml` to a fresh file under the temp dir and loads it, so messages name a file.
 fn load(name: &str, xml: &str) -> (PathBuf, Result<Urdf, UrdfError>) {
-    let dir = std::env::temp_dir().join(format!("kinetik-urdf-collision-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, xml).unwrap();
+    let path = common::temp_file("collision", name, xml);
     let r = load_file(&path, &LoadOptions::default());
     (path, r)
 }

@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::assert_mentions;
+
 use std::path::PathBuf;
 
 use kinetik_core::JointKind;
@@ -28,19 +30,9 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 
 /// Writes `xml` to a fresh file under the temp dir and loads it, so messages name a file.
 fn load(name: &str, xml: &str, options: &LoadOptions) -> (PathBuf, Result<Urdf, UrdfError>) {
-    let dir = std::env::temp_dir().join(format!("kinetik-urdf-tests-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, xml).unwrap();
+    let path = common::temp_file("tests", name, xml);
     let r = load_file(&path, options);
     (path, r)
-}
-
-fn assert_mentions(e: &UrdfError, parts: &[&str]) {
-    let msg = e.to_string();
-    for p in parts {
-        assert!(msg.contains(p), "message {msg:?} should mention {p:?}");
-    }
 }
 
 #[test]

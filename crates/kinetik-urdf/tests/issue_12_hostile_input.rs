@@ -4,6 +4,8 @@
 
 mod common;
 
+use common::assert_mentions;
+
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -28,19 +30,9 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 
 /// Writes `xml` to a fresh file and loads it, so that messages name a file.
 fn load(name: &str, xml: &str) -> (PathBuf, Result<Urdf, UrdfError>) {
-    let dir = std::env::temp_dir().join(format!("kinetik-urdf-issue12-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, xml).unwrap();
+    let path = common::temp_file("issue12", name, xml);
     let r = load_file(&path, &LoadOptions::default());
     (path, r)
-}
-
-fn assert_mentions(e: &UrdfError, parts: &[&str]) {
-    let msg = e.to_string();
-    for p in parts {
-        assert!(msg.contains(p), "message {msg:?} should mention {p:?}");
-    }
 }
 
 /// A chain `l0 → l1 → … → ln` of revolute joints `j1 … jn`, each 0.1 along z, about z.

@@ -1,6 +1,10 @@
 //! SRDF `<disable_collisions>` pairs: read in file order with everything else ignored, and each
 //! bad input a typed error naming the file and line (and the link, when it is unknown).
 
+mod common;
+
+use common::assert_mentions;
+
 use std::path::PathBuf;
 
 use kinetik_urdf::{LoadOptions, Urdf, UrdfError, load_srdf, parse_srdf, parse_str};
@@ -19,19 +23,9 @@ fn urdf() -> Urdf {
 
 /// Writes `xml` to a fresh file under the temp dir and reads it as an SRDF for [`urdf`].
 fn load(name: &str, xml: &str) -> (PathBuf, Result<Vec<(String, String)>, UrdfError>) {
-    let dir = std::env::temp_dir().join(format!("kinetik-urdf-srdf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, xml).unwrap();
+    let path = common::temp_file("srdf", name, xml);
     let r = load_srdf(&path, &urdf());
     (path, r)
-}
-
-fn assert_mentions(e: &UrdfError, parts: &[&str]) {
-    let msg = e.to_string();
-    for p in parts {
-        assert!(msg.contains(p), "message {msg:?} should mention {p:?}");
-    }
 }
 
 #[test]

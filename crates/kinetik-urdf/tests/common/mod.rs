@@ -4,6 +4,24 @@
 use kinetik_core::nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use kinetik_core::{Rig, kinematics};
 
+/// Writes `text` to `name` in this test process's own folder `kinetik-urdf-{tag}-PID` under the
+/// temp dir, and returns the path (for loaders' file-and-line messages).
+pub fn temp_file(tag: &str, name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("kinetik-urdf-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Asserts that `e`'s message contains every one of `parts`.
+pub fn assert_mentions(e: &kinetik_urdf::UrdfError, parts: &[&str]) {
+    let msg = e.to_string();
+    for p in parts {
+        assert!(msg.contains(p), "message {msg:?} should mention {p:?}");
+    }
+}
+
 /// Path of a file under tests/data.
 pub fn data(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
