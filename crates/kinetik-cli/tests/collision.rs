@@ -20,16 +20,11 @@ fn s(p: &Path) -> String {
     p.to_str().unwrap().to_owned()
 }
 
-/// A shelf (boards, sides, back) and the floor, as in kinetik-collision's tests/arm.rs.
-const SCENE: &str = "shape,x,y,z,qw,qx,qy,qz,sx,sy,sz
-box,0.55,0,0.0,1,0,0,0,0.3,0.8,0.02
-box,0.55,0,0.3,1,0,0,0,0.3,0.8,0.02
-box,0.55,0,0.6,1,0,0,0,0.3,0.8,0.02
-box,0.55,0.4,0.3,1,0,0,0,0.3,0.02,0.62
-box,0.55,-0.4,0.3,1,0,0,0,0.3,0.02,0.62
-box,0.71,0,0.3,1,0,0,0,0.02,0.8,0.62
-halfspace,0,0,-0.03,1,0,0,0,0,0,0
-";
+/// A shelf (boards, sides, back) and the floor: the README's example scene, which
+/// kinetik-collision's tests/arm.rs and the Python tests read too.
+fn scene() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/shelf.csv")).unwrap()
+}
 
 fn base_args(d: &Path) -> Vec<String> {
     let a = arm();
@@ -63,7 +58,7 @@ const REACH: &str = "q0,q1,q2,q3,q4,q5
 #[test]
 fn solve_writes_min_dist_and_distance_agrees() {
     let d = tempfile::tempdir().unwrap();
-    std::fs::write(d.path().join("scene.csv"), SCENE).unwrap();
+    std::fs::write(d.path().join("scene.csv"), scene()).unwrap();
     std::fs::write(d.path().join("q.csv"), REACH).unwrap();
     let a = arm();
     kinetik_ok([

@@ -38,18 +38,18 @@ fn options(self_collision: bool, urdf: &Urdf) -> CollisionOptions {
     }
 }
 
-/// A shelf in front of the arm: three boards, two sides and a back (boxes), and the floor.
+/// A shelf in front of the arm: three boards, two sides and a back (boxes), and the floor; the
+/// README's example scene (`examples/shelf.csv`), which the CLI's and Python's tests read too.
 fn shelf() -> Vec<Obstacle> {
-    let rows: [(&str, [f64; 10]); 7] = [
-        ("box", [0.55, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.3, 0.8, 0.02]),
-        ("box", [0.55, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0, 0.3, 0.8, 0.02]),
-        ("box", [0.55, 0.0, 0.6, 1.0, 0.0, 0.0, 0.0, 0.3, 0.8, 0.02]),
-        ("box", [0.55, 0.4, 0.3, 1.0, 0.0, 0.0, 0.0, 0.3, 0.02, 0.62]),
-        ("box", [0.55, -0.4, 0.3, 1.0, 0.0, 0.0, 0.0, 0.3, 0.02, 0.62]),
-        ("box", [0.71, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0, 0.02, 0.8, 0.62]),
-        ("halfspace", [0.0, 0.0, -0.03, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-    ];
-    rows.iter().map(|(s, v)| scene::obstacle(s, v).unwrap()).collect()
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/shelf.csv")).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            let v: Vec<f64> = f[1..].iter().map(|x| x.parse().unwrap()).collect();
+            scene::obstacle(f[0], &v.try_into().unwrap()).unwrap()
+        })
+        .collect()
 }
 
 /// The parry shape and pose (in the base frame) of an obstacle.

@@ -289,16 +289,9 @@ def test_the_dask_reachability_example_runs_on_a_two_worker_cluster():
 
 ARM = REPO / "crates" / "kinetik-collision" / "tests" / "data" / "arm"
 
-# A shelf (boards, sides, back) and the floor, as in crates/kinetik-cli/tests/collision.rs.
-SCENE = """shape,x,y,z,qw,qx,qy,qz,sx,sy,sz
-box,0.55,0,0.0,1,0,0,0,0.3,0.8,0.02
-box,0.55,0,0.3,1,0,0,0,0.3,0.8,0.02
-box,0.55,0,0.6,1,0,0,0,0.3,0.8,0.02
-box,0.55,0.4,0.3,1,0,0,0,0.3,0.02,0.62
-box,0.55,-0.4,0.3,1,0,0,0,0.3,0.02,0.62
-box,0.71,0,0.3,1,0,0,0,0.02,0.8,0.62
-halfspace,0,0,-0.03,1,0,0,0,0,0,0
-"""
+# A shelf (boards, sides, back) and the floor: the README's example scene, which the CLI's and
+# kinetik-collision's tests read too.
+SCENE = (REPO / "examples" / "shelf.csv").read_text()
 
 # Configurations reaching into the shelf's compartments (the CLI test's REACH); their tool poses
 # are targets inside the shelf.
