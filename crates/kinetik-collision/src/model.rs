@@ -250,14 +250,20 @@ impl CollisionModel {
         Placed { model: self, k, cache, cached }
     }
 
+    /// The bodies placed on demand, for one pair (a sweep over many uses [`placed`](Self::placed)).
+    fn unplaced<'a>(&'a self, k: &'a Kinematics) -> Placed<'a> {
+        let empty = Capsule { a: Point3::origin(), b: Point3::origin(), radius: 0.0 };
+        Placed { model: self, k, cache: [empty; CACHE], cached: false }
+    }
+
     /// A lower bound of pair `index`'s clearance from bounding spheres (for skipping far pairs).
     pub fn lower_bound(&self, k: &Kinematics, index: usize) -> f64 {
-        self.placed(k).lower_bound(index)
+        self.unplaced(k).lower_bound(index)
     }
 
     /// Pair `index`'s closest approach for the frames `k` (base frame).
     pub fn approach(&self, k: &Kinematics, index: usize) -> Approach {
-        self.placed(k).approach(index, f64::INFINITY)
+        self.unplaced(k).approach(index, f64::INFINITY)
     }
 
     /// Whether any pair overlaps (clearance < 0, or NaN) for the frames `k`.
