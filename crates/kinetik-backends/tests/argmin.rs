@@ -131,11 +131,14 @@ fn unreachable_outside_target_ends_at_the_closest_point() {
 
     // Gauss-Newton only creeps towards it: the residual is large (GN's model misses the
     // curvature term) and J is singular at the minimiser (the stretched arm), so after its 100
-    // iterations it is near the optimal cost but not at the point. Measured: f − f* ≈ 6e-3.
+    // iterations it is nearer the optimal cost than the start but not at the point. How near
+    // depends on rounding: starts 1e-15 apart end between f − f* = 5e-3 and 0.18 (measured
+    // with the platform's sine and with kinetik's FK kernel alike; f₀ − f* = 0.55), so the
+    // test asks for more than half the way, not for a digit of a chaotic iterate.
     let report = ArgminGaussNewton::default().solve(&p, &[0.0, 0.0]).unwrap();
     check_report(&p, &report);
     assert!(report.final_cost >= best - 1e-12, "not below the analytic minimum: {}", report.brief());
-    assert!(report.final_cost - best < 2e-2, "{}", report.brief());
+    assert!(report.final_cost - best < 0.5 * (report.initial_cost - best), "{}", report.brief());
 }
 
 #[test]

@@ -201,9 +201,13 @@ impl Ccd {
             ws.residual().len() == problem.residual_dim()
                 && ws.jacobian().ncols() == problem.dof()
                 && ws.kinematics.frames().len() == rig.link_count()
+                && ws.kinematics.is_complete()
         });
         if !ws_ok {
-            self.ws = Some(problem.workspace());
+            // Every frame: a sweep copies them all and updates those below each joint it moves.
+            let mut ws = problem.workspace();
+            ws.kinematics = Kinematics::new(rig);
+            self.ws = Some(ws);
         }
         let s = &mut self.s;
         let (nj, ng) = (rig.joints().len(), problem.goal_count());

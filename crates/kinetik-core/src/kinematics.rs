@@ -1,27 +1,59 @@
 //! Forward kinematics and geometric Jacobians, through one code path.
 //!
-//! [`Kinematics::update`] makes one pass over the joints in topological order and stores every
-//! link's world frame (relative to the root). Jacobian columns are then read off those same
-//! frames: for a revolute joint with world axis `a` through world point `o`, the column of a point
-//! `p` is `(a × (p − o), a)`; for a prismatic joint it is `(a, 0)`. Nothing is recomputed and
-//! nothing is allocated after [`Kinematics::new`].
+//! [`Kinematics::update`] makes one pass over the joints in topological order and stores the
+//! links' world frames (relative to the root). Fixed joints are folded into the next joint's
+//! origin when the rig is built, so a pass multiplies only movable joints, plus one product for
+//! each fixed link whose frame is wanted. A workspace made for a [`Problem`](crate::Problem)
+//! computes only the frames its terms read ([`Kinematics::for_links`]); [`Kinematics::new`]
+//! computes all of them. Jacobian columns are then read off those same frames: for a revolute
+//! joint with world axis `a` through world point `o`, the column of a point `p` is
+//! `(a × (p − o), a)`; for a prismatic joint it is `(a, 0)`. Nothing is recomputed and nothing is
+//! allocated after construction.
 
 use nalgebra::{DMatrix, Isometry3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result, check_all_finite};
 use crate::rig::{Actuation, JointKind, LinkId, Rig};
 
-/// Caller-owned storage for the world frames of a rig's links. The default holds no frames (for
-/// no rig yet).
-#[derive(Debug, Clone, Default)]
+/// Caller-owned storage for the world frames of a rig's links, and the joints an update computes.
+/// The default holds no frames (for no rig yet).
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Kinematics {
     frames: Vec<Isometry3<f64>>,
+    /// The joints [`update`](Self::update) computes, in topological order.
+    plan: Vec<u32>,
+    /// Whether `plan` is every joint (every frame is computed).
+    complete: bool,
 }
 
 impl Kinematics {
-    /// Storage for `rig`'s frames (all identity until [`update`](Self::update)).
+    /// Storage for all of `rig`'s frames (identity until [`update`](Self::update)).
     pub fn new(rig: &Rig) -> Self {
-        Kinematics { frames: vec![Isometry3::identity(); rig.link_count()] }
+        Kinematics {
+            frames: vec![Isometry3::identity(); rig.link_count()],
+            plan: (0..rig.joints().len() as u32).collect(),
+            complete: true,
+        }
+    }
+
+    /// Storage for `rig`'s frames whose updates compute only those of `links` (and the movable
+    /// joints above them, which their Jacobians read): the other frames keep stale values. For
+    /// evaluations that read only those links (a problem's goals and terms).
+    pub fn for_links(rig: &Rig, links: impl IntoIterator<Item = LinkId>) -> Self {
+        let plan = rig.joints_for(links);
+        let complete = plan.len() == rig.joints().len();
+        Kinematics { frames: vec![Isometry3::identity(); rig.link_count()], plan, complete }
+    }
+
+    /// Whether every frame is computed by an update ([`new`](Self::new)), not only some
+    /// ([`for_links`](Self::for_links)).
+    pub fn is_complete(&self) -> bool {
+        self.complete
+    }
+
+    /// The joints an update computes, in topological order.
+    pub fn plan(&self) -> &[u32] {
+        &self.plan
     }
 
     /// Computes every link frame for parameters `q`. Checks `q`'s length and finiteness.
@@ -47,34 +79,50 @@ impl Kinematics {
         debug_assert_eq!(q.len(), rig.dof());
         debug_assert_eq!(self.frames.len(), rig.link_count());
         self.frames[0] = Isometry3::identity();
-        // The frame just written, kept in registers: in a chain, joint i's parent is link i,
-        // the previous joint's child. Reading it back from `frames` instead stalls on
-        // store-to-load forwarding (perf, Panda: a quarter of the FK's samples sat on that load).
-        let mut last = Isometry3::identity();
-        for (i, joint) in rig.joints().iter().enumerate() {
-            let p = joint.parent.index();
-            let parent = if p == i { last } else { self.frames[p] };
+        // The frame just written, kept in registers: in a chain, a joint's anchor is usually the
+        // previous step's child. Reading it back from `frames` instead stalls on store-to-load
+        // forwarding (perf, Panda: a quarter of the FK's samples sat on that load).
+        let (mut last, mut last_link) = (Isometry3::identity(), 0);
+        let joints = rig.joints();
+        for &i in &self.plan {
+            let i = i as usize;
+            let joint = &joints[i];
+            let fold = rig.fold_of(i);
+            let p = fold.anchor.index();
+            let parent = if p == last_link { last } else { self.frames[p] };
             let v = joint_value(joint.actuation, q);
-            let mut f = parent * joint.origin;
-            // `f * motion(v)`, without multiplying by the motion's zero translation or identity
-            // rotation.
-            match joint.kind {
-                JointKind::Revolute { axis } => f.rotation *= UnitQuaternion::from_axis_angle(&axis, v),
-                JointKind::Prismatic { axis } => f.translation.vector += f.rotation * (axis.into_inner() * v),
-                JointKind::Fixed => {}
-            }
+            let f = match joint.kind {
+                JointKind::Revolute { .. } => {
+                    // parent · origin · motion(v), the origin's and the motion's rotations
+                    // combined first (`Fold::turn`).
+                    let (s, c) = crate::trig::sin_cos(0.5 * v);
+                    let local = nalgebra::Quaternion::from(fold.origin.rotation.coords * c + fold.turn.coords * s);
+                    Isometry3::from_parts(
+                        (parent.translation.vector + parent.rotation * fold.origin.translation.vector).into(),
+                        UnitQuaternion::new_unchecked(parent.rotation.quaternion() * local),
+                    )
+                }
+                JointKind::Prismatic { axis } => {
+                    let mut f = parent * fold.origin;
+                    f.translation.vector += f.rotation * (axis.into_inner() * v);
+                    f
+                }
+                JointKind::Fixed => parent * fold.origin,
+            };
             self.frames[i + 1] = f;
-            last = f;
+            (last, last_link) = (f, i + 1);
         }
     }
 
-    /// The world frame of `link` after the last update. Out-of-range ids give the root frame.
+    /// The world frame of `link` after the last update (stale if `link` is outside the links
+    /// of [`for_links`](Self::for_links)). Out-of-range ids give the root frame.
     #[inline]
     pub fn frame(&self, link: LinkId) -> &Isometry3<f64> {
         self.frames.get(link.index()).unwrap_or(&self.frames[0])
     }
 
-    /// All link frames, in the rig's link order.
+    /// All link frames, in the rig's link order (stale outside the plan unless
+    /// [complete](Self::is_complete)).
     pub fn frames(&self) -> &[Isometry3<f64>] {
         &self.frames
     }
@@ -99,7 +147,8 @@ impl Kinematics {
         point: &Vector3<f64>,
         mut f: impl FnMut(usize, Vector3<f64>, Vector3<f64>),
     ) {
-        let mut cur = rig.links().get(link.index()).and_then(|l| l.parent_joint);
+        // Movable joints only: fixed ones add no column (and are folded out of the frames).
+        let mut cur = rig.moving_joint(link);
         while let Some(j) = cur {
             let joint = &rig.joints()[j.index()];
             let (dof, m) = match joint.actuation {
@@ -122,7 +171,7 @@ impl Kinematics {
                     JointKind::Fixed => {}
                 }
             }
-            cur = rig.links()[joint.parent.index()].parent_joint;
+            cur = rig.moving_joint(joint.parent);
         }
     }
 

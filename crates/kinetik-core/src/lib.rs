@@ -36,6 +36,7 @@ mod solver;
 pub mod terms;
 pub mod text;
 pub mod tracker;
+mod trig;
 
 pub use driver::StopRule;
 pub use error::{Error, Result};

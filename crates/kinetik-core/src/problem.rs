@@ -215,6 +215,9 @@ pub struct Problem {
     rows: usize,
     bounds: Bounds,
     structure: RowStructure,
+    /// The joints FK computes for this problem's terms (every joint if a term does not list
+    /// the links it reads): see [`Term::links`].
+    plan: Kinematics,
 }
 
 impl Problem {
@@ -223,7 +226,6 @@ impl Problem {
         let rig = rig.into();
         let bounds = Bounds::from_rig(&rig);
         Problem {
-            rig,
             blocks: Vec::new(),
             offsets: Vec::new(),
             goals: Vec::new(),
@@ -232,7 +234,24 @@ impl Problem {
             rows: 0,
             bounds,
             structure: RowStructure::default(),
+            plan: Kinematics::for_links(&rig, []),
+            rig,
         }
+    }
+
+    /// Recomputes [`plan`](Self::plan) from the blocks' links (at setup, when a block is added).
+    fn replan(&mut self) {
+        let mut links = Vec::new();
+        for block in &self.blocks {
+            match self.block_term(block).links() {
+                Some(l) => links.extend_from_slice(l),
+                None => {
+                    self.plan = Kinematics::new(&self.rig);
+                    return;
+                }
+            }
+        }
+        self.plan = Kinematics::for_links(&self.rig, links);
     }
 
     /// The rig.
@@ -351,6 +370,7 @@ impl Problem {
         self.goal_blocks.push(self.blocks.len());
         self.blocks.push(Block::Goal(self.goals.len()));
         self.goals.push(goal);
+        self.replan();
         Ok(GoalId(self.goals.len() - 1))
     }
 
@@ -393,6 +413,7 @@ impl Problem {
             self.required.push(self.blocks.len());
         }
         self.blocks.push(Block::Term(term));
+        self.replan();
         Ok(TermId(self.blocks.len() - 1))
     }
 
@@ -401,10 +422,12 @@ impl Problem {
         self.term_mut::<Regularization>(id)?.set_reference(q)
     }
 
-    /// Buffers sized for this problem. Create once, reuse for every evaluation.
+    /// Buffers sized for this problem. Create once, reuse for every evaluation. Its FK computes
+    /// the frames the terms read ([`Term::links`]), not necessarily every link's; replace
+    /// `kinematics` by [`Kinematics::new`] for all of them.
     pub fn workspace(&self) -> Workspace {
         Workspace {
-            kinematics: Kinematics::new(&self.rig),
+            kinematics: self.plan.clone(),
             residual: DVector::zeros(self.rows),
             jacobian: DMatrix::zeros(self.rows, self.dof()),
             structure: self.structure.clone(),
@@ -426,6 +449,7 @@ impl Problem {
             || ws.jacobian.nrows() != self.rows
             || ws.jacobian.ncols() != self.dof()
             || ws.kinematics.frames().len() != self.rig.link_count()
+            || !(ws.kinematics.is_complete() || ws.kinematics.plan() == self.plan.plan())
             || ws.structure != self.structure
         {
             return Err(Error::WorkspaceMismatch {

@@ -83,15 +83,22 @@ impl JointKind {
     #[inline]
     pub fn motion(&self, v: f64) -> Isometry3<f64> {
         match self {
-            JointKind::Revolute { axis } => {
-                Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(axis, v))
-            }
+            JointKind::Revolute { axis } => Isometry3::from_parts(Translation3::identity(), rotation_about(axis, v)),
             JointKind::Prismatic { axis } => {
                 Isometry3::from_parts(Translation3::from(axis.into_inner() * v), UnitQuaternion::identity())
             }
             JointKind::Fixed => Isometry3::identity(),
         }
     }
+}
+
+/// The rotation by `angle` about the unit `axis`: nalgebra's `from_axis_angle`, with the
+/// half-angle's sine and cosine from the inlined kernel FK uses (`trig`).
+#[inline]
+pub(crate) fn rotation_about(axis: &Unit<Vector3<f64>>, angle: f64) -> UnitQuaternion<f64> {
+    let (s, c) = crate::trig::sin_cos(0.5 * angle);
+    let a = axis.as_ref();
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(c, a.x * s, a.y * s, a.z * s))
 }
 
 /// Where a movable joint takes its value from.
@@ -174,6 +181,29 @@ pub struct Rig {
     limits: Vec<Limits>,
     link_index: HashMap<String, LinkId>,
     joint_index: HashMap<String, JointId>,
+    /// Per joint: its origin with the fixed joints above it folded in (docs/design.md,
+    /// "Folded fixed joints").
+    folds: Vec<Fold>,
+    /// Per link: the nearest movable joint at or above it (`None` below the root's fixed
+    /// joints only), the first Jacobian column a point on the link has.
+    moving_joint: Vec<Option<JointId>>,
+}
+
+/// A joint's step of forward kinematics with the fixed joints above it folded in: its frame is
+/// `frame(anchor) · origin · motion(θ)`, where `anchor` is the nearest link above it whose parent
+/// joint moves (or the root), and `origin` the product of the fixed origins from there and the
+/// joint's own, formed once when the rig is built.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Fold {
+    /// The link whose frame the joint's is computed from.
+    pub(crate) anchor: LinkId,
+    /// The fixed transform from `anchor`'s frame to the joint frame.
+    pub(crate) origin: Isometry3<f64>,
+    /// For a revolute joint about the unit axis `a`: `origin.rotation ⊗ (0, a)`, so that the
+    /// rotated joint frame's orientation `origin.rotation ⊗ (cos θ/2, sin θ/2 · a)` is
+    /// `cos θ/2 · origin.rotation + sin θ/2 · turn`, one quaternion product fewer per joint.
+    /// Zero for other kinds.
+    pub(crate) turn: nalgebra::Quaternion<f64>,
 }
 
 impl Rig {
@@ -190,6 +220,41 @@ impl Rig {
     /// All joints in topological order.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
+    }
+
+    /// The joint's step with the fixed joints above it folded in.
+    #[inline]
+    pub(crate) fn fold_of(&self, joint: usize) -> &Fold {
+        &self.folds[joint]
+    }
+
+    /// The nearest movable joint at or above `link` (the last joint a Jacobian walk from the
+    /// link visits first); `None` if only fixed joints lie between it and the root.
+    #[inline]
+    pub fn moving_joint(&self, link: LinkId) -> Option<JointId> {
+        self.moving_joint.get(link.index()).copied().flatten()
+    }
+
+    /// The joints forward kinematics must compute for the frames of `links` to be right: the
+    /// movable joints above each link and, for a link below a fixed joint, that joint (its frame
+    /// is one product from its anchor), in topological order. Fixed joints are otherwise folded
+    /// into the next joint's origin; joints below or beside every listed link are left out.
+    pub fn joints_for(&self, links: impl IntoIterator<Item = LinkId>) -> Vec<u32> {
+        let mut need = vec![false; self.joints.len()];
+        for l in links {
+            let Some(j) = self.links.get(l.index()).and_then(|x| x.parent_joint) else {
+                continue; // the root (or an id another check rejects)
+            };
+            need[j.index()] = true;
+            let mut cur = self.moving_joint(self.joints[j.index()].parent);
+            while let Some(m) = cur {
+                if std::mem::replace(&mut need[m.index()], true) {
+                    break; // the rest of the path is marked
+                }
+                cur = self.moving_joint(self.joints[m.index()].parent);
+            }
+        }
+        (0..self.joints.len() as u32).filter(|&j| need[j as usize]).collect()
     }
 
     /// Ids of all links, root first.
@@ -497,8 +562,40 @@ impl RigBuilder {
                 return Err(Error::DuplicateName { what: "link", name: l.name.clone() });
             }
         }
-        Ok(Rig { links, joints: out_joints, dof_joints, limits, link_index, joint_index })
+        let (folds, moving_joint) = fold(&links, &out_joints);
+        Ok(Rig { links, joints: out_joints, dof_joints, limits, link_index, joint_index, folds, moving_joint })
     }
+}
+
+/// Each joint's [`Fold`] and each link's nearest movable joint, in one pass in topological
+/// order: a fixed joint's child takes its parent's anchor with the offsets multiplied, a movable
+/// joint's child is its own anchor.
+fn fold(links: &[Link], joints: &[Joint]) -> (Vec<Fold>, Vec<Option<JointId>>) {
+    // Per link: (anchor, offset from the anchor to the link).
+    let mut anchor = Vec::with_capacity(links.len());
+    anchor.push((LinkId::ROOT, Isometry3::identity()));
+    let mut moving = vec![None; links.len()];
+    let mut folds = Vec::with_capacity(joints.len());
+    for (i, j) in joints.iter().enumerate() {
+        let (a, offset) = anchor[j.parent.index()];
+        let origin = offset * j.origin;
+        let turn = match j.kind {
+            JointKind::Revolute { axis } => {
+                *origin.rotation.quaternion() * nalgebra::Quaternion::from_imag(axis.into_inner())
+            }
+            _ => nalgebra::Quaternion::new(0.0, 0.0, 0.0, 0.0),
+        };
+        folds.push(Fold { anchor: a, origin, turn });
+        let child = i + 1;
+        if j.kind.is_movable() {
+            anchor.push((LinkId(child as u32), Isometry3::identity()));
+            moving[child] = Some(JointId(i as u32));
+        } else {
+            anchor.push((a, origin));
+            moving[child] = moving[j.parent.index()];
+        }
+    }
+    (folds, moving)
 }
 
 fn validate_spec(j: &JointSpec) -> Result<()> {

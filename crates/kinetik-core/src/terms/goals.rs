@@ -242,6 +242,10 @@ impl Term for Goal {
         }
     }
 
+    fn links(&self) -> Option<&[LinkId]> {
+        Some(std::slice::from_ref(&self.link))
+    }
+
     fn validate(&self, rig: &Rig) -> Result<()> {
         rig.check_link(self.link)?;
         check_isometry("goal target", &self.target)?;

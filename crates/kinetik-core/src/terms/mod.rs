@@ -16,7 +16,7 @@ use nalgebra::DMatrixViewMut;
 
 use crate::error::Result;
 use crate::kinematics::Kinematics;
-use crate::rig::Rig;
+use crate::rig::{LinkId, Rig};
 
 pub mod goals;
 pub mod penalties;
@@ -66,6 +66,16 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
     fn uses_kinematics(&self) -> bool {
         true
     }
+    /// The links whose frames the term reads, if it can list them; forward kinematics then
+    /// computes only those frames and the movable joints above them (a humanoid's head and
+    /// fingers are skipped when no term reads them). A term that lists its links must read no
+    /// other link's frame, and the list must not change for the life of the term. Default:
+    /// none for a term that does not [use kinematics](Self::uses_kinematics), else `None`
+    /// (every frame: always right).
+    fn links(&self) -> Option<&[LinkId]> {
+        if self.uses_kinematics() { None } else { Some(&[]) }
+    }
+
     /// Whether the rows are structurally diagonal: exactly n rows, row i depending on θᵢ alone
     /// (so its Jacobian is diagonal). Solvers then form `JᵀJ` from the other rows plus a
     /// diagonal ([`RowStructure`](crate::RowStructure)). Default `false`; a term that says

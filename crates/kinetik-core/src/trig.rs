@@ -1,0 +1,125 @@
+//! `sin` and `cos` of one angle, inlined into forward kinematics.
+//!
+//! Every revolute joint of every FK pass needs the sine and cosine of half its angle. The
+//! platform's `sincos` is an opaque call (about a hundred instructions in glibc), so the passes'
+//! independent angles cannot overlap with the quaternion products around them. This version is
+//! a few dozen instructions the compiler inlines: a reduction by π/2 in three parts (Cody and
+//! Waite) and Taylor polynomials on [−π/4, π/4]. The derivation and its error bound are in
+//! `docs/design.md` ("Sine and cosine in FK"); the tests hold it to 2 ulps of the platform's
+//! values over the joints' range, and beyond `REDUCED_LIMIT` the platform's function is used.
+
+/// Beyond this |x| the three-part reduction is not exact enough: the platform's `sin_cos`.
+const REDUCED_LIMIT: f64 = 1e5;
+
+/// π/2 in three parts: `P1` and `P2` have 33 significant bits, so `k·P1` and `k·P2` are exact
+/// for |k| < 2¹⁷ (|x| ≤ `REDUCED_LIMIT`); `P3` is the rest rounded to f64.
+const P1: f64 = 1.570_796_326_734_125_6;
+const P2: f64 = 6.077_100_506_303_966e-11;
+const P3: f64 = 2.022_266_248_795_950_6e-21;
+
+/// 1.5 · 2⁵²: adding and subtracting it rounds a float below 2⁵¹ to the nearest integer (ties
+/// to even) without a libm call (x86-64's baseline has no rounding instruction).
+const ROUND: f64 = 6_755_399_441_055_744.0;
+
+/// `(sin x, cos x)`.
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() > REDUCED_LIMIT {
+        return x.sin_cos(); // large, infinite or NaN
+    }
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    let (s, c) = kernel(r);
+    match (k as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// `(sin r, cos r)` for |r| ≤ π/4 (a little beyond is fine): Taylor series to r¹⁷ and r¹⁸,
+/// whose remainders are below 1e-19 there, in z = r² by Estrin's scheme (a shorter dependency
+/// chain than Horner's).
+#[inline]
+fn kernel(r: f64) -> (f64, f64) {
+    let z = r * r;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    // sin r = r + r·z·S(z), S = Σ (−1)^(k+1) z^(k−1) / (2k+1)!, k = 1..8.
+    let s = (-1.666_666_666_666_666_6e-1 + 8.333_333_333_333_333e-3 * z)
+        + (-1.984_126_984_126_984e-4 + 2.755_731_922_398_589_3e-6 * z) * z2
+        + ((-2.505_210_838_544_172e-8 + 1.605_904_383_682_161_3e-10 * z)
+            + (-7.647_163_731_819_816e-13 + 2.811_457_254_345_520_6e-15 * z) * z2)
+            * z4;
+    // cos r = 1 − z/2 + z²·C(z), C = Σ (−1)^k z^(k−2) / (2k)!, k = 2..9.
+    let c = (4.166_666_666_666_666_4e-2 - 1.388_888_888_888_889e-3 * z)
+        + (2.480_158_730_158_73e-5 - 2.755_731_922_398_589e-7 * z) * z2
+        + ((2.087_675_698_786_81e-9 - 1.147_074_559_772_972_5e-11 * z)
+            + (4.779_477_332_387_385e-14 - 1.561_920_696_858_622_5e-16 * z) * z2)
+            * z4;
+    (r + r * z * s, (1.0 - 0.5 * z) + z2 * c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance in units in the last place between two finite floats of the same sign (or
+    /// both tiny): the reference is the platform's correctly rounded-to-an-ulp `sin_cos`.
+    fn ulps(a: f64, b: f64) -> f64 {
+        if a == b {
+            return 0.0;
+        }
+        let scale = a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+        (a - b).abs() / (scale * f64::EPSILON)
+    }
+
+    /// The kernel agrees with the platform's `sin_cos` to 2 ulps (relative to the larger of the
+    /// two) over the half-angles of joints within ±4π, densely, and in both directions past
+    /// every quadrant boundary; and equals it exactly beyond the reduction's range.
+    #[test]
+    fn sin_cos_agrees_with_the_platform_to_two_ulps() {
+        let mut worst: f64 = 0.0;
+        let n = 400_000;
+        for i in 0..=n {
+            let x = -2.0 * std::f64::consts::TAU + 4.0 * std::f64::consts::TAU * i as f64 / n as f64;
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            // Near a zero of sin or cos the relative error of the value means nothing: compare
+            // absolutely there (an ulp of 1).
+            worst = worst.max(ulps(s, s0).min((s - s0).abs() / f64::EPSILON));
+            worst = worst.max(ulps(c, c0).min((c - c0).abs() / f64::EPSILON));
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulps");
+        for k in -40..=40 {
+            let b = k as f64 * std::f64::consts::FRAC_PI_4;
+            for x in [b, b.next_up(), b.next_down(), b + 1e-9, b - 1e-9] {
+                let ((s, c), (s0, c0)) = (sin_cos(x), x.sin_cos());
+                assert!((s - s0).abs() <= 2.0 * f64::EPSILON && (c - c0).abs() <= 2.0 * f64::EPSILON, "x = {x}");
+            }
+        }
+        for x in [0.0, -0.0, 1e-300, -1e-30] {
+            assert_eq!(sin_cos(x).0, x.sin_cos().0, "sin of the tiny {x}");
+            assert_eq!(sin_cos(x).1, 1.0);
+        }
+        for x in [1e5 + 1.0, -3e7, 1e300] {
+            assert_eq!(sin_cos(x), x.sin_cos());
+        }
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let (s, c) = sin_cos(x);
+            assert!(s.is_nan() && c.is_nan());
+        }
+    }
+
+    /// The reduction holds over its whole range: within 4 ulps (absolute) of the platform's
+    /// values up to |x| = 1e5, where an error in r would show as a phase error growing with |x|.
+    #[test]
+    fn the_reduction_holds_up_to_its_limit() {
+        for i in 0..=20_000 {
+            let x = REDUCED_LIMIT * (i as f64 / 20_000.0) * if i % 2 == 0 { 1.0 } else { -1.0 };
+            let ((s, c), (s0, c0)) = (sin_cos(x), x.sin_cos());
+            assert!((s - s0).abs() <= 4.0 * f64::EPSILON && (c - c0).abs() <= 4.0 * f64::EPSILON, "x = {x}");
+        }
+    }
+}
