@@ -58,8 +58,22 @@ fn left_jacobian_inverse_with(phi: &Vector3<f64>, cot_half: impl FnOnce(f64) -> 
     let t2 = phi.norm_squared();
     let t = t2.sqrt();
     let coef = if t < 1e-2 { 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0 } else { 1.0 / t2 - cot_half(t) / (2.0 * t) };
-    let k = skew(phi);
-    Matrix3::identity() - 0.5 * k + coef * (k * k)
+    // [φ]×² = φφᵀ − θ²I: the square without a 3×3 product.
+    let (x, y, z) = (phi.x, phi.y, phi.z);
+    let d = 1.0 - coef * t2;
+    let (hx, hy, hz) = (0.5 * x, 0.5 * y, 0.5 * z);
+    let (cxy, cxz, cyz) = (coef * x * y, coef * x * z, coef * y * z);
+    Matrix3::new(
+        d + coef * x * x,
+        cxy + hz,
+        cxz - hy,
+        cxy - hz,
+        d + coef * y * y,
+        cyz + hx,
+        cxz + hy,
+        cyz - hx,
+        d + coef * z * z,
+    )
 }
 
 #[cfg(test)]

@@ -270,22 +270,25 @@ impl Term for Goal {
         let Some(jac) = jacobian else { return };
         let p = x.translation.vector;
         let rot0 = if self.has_position() { 3 } else { 0 };
-        let jl_inv = if self.has_rotation() {
-            so3::left_jacobian_inverse_at(&e, &(x.rotation * self.target.rotation.inverse()))
+        // The rotation rows' map from a column's angular velocity: diag(√w_r) · J_l⁻¹.
+        let wr = if self.has_rotation() {
+            let jl_inv = so3::left_jacobian_inverse_at(&e, &(x.rotation * self.target.rotation.inverse()));
+            nalgebra::Matrix3::from_fn(|a, b| self.sqrt_wr[a] * jl_inv[(a, b)])
         } else {
             nalgebra::Matrix3::zeros()
         };
         let (has_p, has_r) = (self.has_position(), self.has_rotation());
         ctx.kinematics.for_each_column(ctx.rig, self.link, &p, |d, lin, ang| {
+            let mut col = jac.column_mut(d);
             if has_p {
                 for a in 0..3 {
-                    jac[(a, d)] += self.sqrt_wp[a] * lin[a];
+                    col[a] += self.sqrt_wp[a] * lin[a];
                 }
             }
             if has_r {
-                let w = jl_inv * ang;
+                let w = wr * ang;
                 for a in 0..3 {
-                    jac[(rot0 + a, d)] += self.sqrt_wr[a] * w[a];
+                    col[rot0 + a] += w[a];
                 }
             }
         });
