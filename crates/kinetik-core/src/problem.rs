@@ -567,7 +567,7 @@ impl Problem {
     /// Whether every goal is within `position` m and `rotation` rad, from frames already computed
     /// (no allocation).
     pub fn goals_within(&self, k: &Kinematics, position: f64, rotation: f64) -> bool {
-        self.goals.iter().all(|g| g.is_within(&(k.frame(g.link()) * g.tool()), position, rotation))
+        self.goals.iter().all(|g| g.is_within(&g.tool_frame(k.frame(g.link())), position, rotation))
     }
 
     /// Whether the problem has [required](Term::required) terms (collision clearances).
@@ -602,7 +602,7 @@ impl Problem {
     pub fn goal_errors_from_frames(&self, k: &Kinematics, out: &mut Vec<GoalError>) {
         out.clear();
         for g in &self.goals {
-            out.push(g.error_of(&(k.frame(g.link()) * g.tool())));
+            out.push(g.error_of(&g.tool_frame(k.frame(g.link()))));
         }
     }
 }

@@ -472,15 +472,16 @@ fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructu
 #[inline(always)]
 fn gradient_by_rows(js: &[f64], rs: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructure, g: &mut [f64]) {
     let (js, rs, g) = (&js[..m * n], &rs[..m], &mut g[..n]);
-    g.fill(0.0);
+    let mut acc = [0.0f64; 8]; // registers, as in `hessian_by_rows`
     for &(s, e) in st.dense_ranges() {
         for r in s..e {
             let x = rs[r];
-            for (i, gi) in g.iter_mut().enumerate() {
+            for (i, gi) in acc[..n].iter_mut().enumerate() {
                 *gi += js[r + i * m] * x;
             }
         }
     }
+    g.copy_from_slice(&acc[..n]);
     for &d in st.diagonal_blocks() {
         for (i, gi) in g.iter_mut().enumerate() {
             *gi += js[d + i + i * m] * rs[d + i];

@@ -129,6 +129,13 @@ impl Goal {
         &self.tool
     }
 
+    /// The tool frame in the root frame, given the link's frame there (no product for the
+    /// identity tool, the usual case: a goal on a URDF's tool link).
+    #[inline]
+    pub fn tool_frame(&self, link_frame: &Isometry3<f64>) -> Isometry3<f64> {
+        if self.tool == Isometry3::identity() { *link_frame } else { link_frame * self.tool }
+    }
+
     /// The target (for a position goal only the translation is used).
     pub fn target(&self) -> &Isometry3<f64> {
         &self.target
@@ -265,7 +272,7 @@ impl Term for Goal {
     }
 
     fn evaluate(&self, ctx: &EvalContext<'_>, r: &mut [f64], jacobian: Option<&mut DMatrixViewMut<'_, f64>>) {
-        let x = ctx.kinematics.frame(self.link) * self.tool;
+        let x = self.tool_frame(ctx.kinematics.frame(self.link));
         let e = self.residual_of(&x, r);
         let Some(jac) = jacobian else { return };
         let p = x.translation.vector;
