@@ -1,7 +1,8 @@
 //! Real-robot descriptions (issue 14): per-solve time of LM on the Panda, UR5 and xArm7-like
 //! URDFs (fixed flange and tool frames included), from the zero pose, with the library's
 //! defaults and with the 100 restarts of the issue's comparison; and a warm tracking frame of
-//! the NAO-like humanoid URDF with four pose goals (a small step along a smooth path).
+//! the NAO-like and G1-like humanoid URDFs with four pose goals (a small step along a smooth
+//! path).
 //!
 //! `cargo bench -p kinetik-benches --bench urdf`
 
@@ -9,9 +10,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use kinetik::Problem;
 use kinetik::kinematics::link_pose;
 use kinetik::{GoalId, RestartOptions, SolveReport, SolverConfig, SolverKind};
-use kinetik_benches::{nao_problem, urdf_arm_cases};
+use kinetik_benches::{g1_problem, nao_problem, urdf_arm_cases};
 
 fn arms(c: &mut Criterion) {
     let mut group = c.benchmark_group("urdf");
@@ -43,9 +45,14 @@ fn arms(c: &mut Criterion) {
 }
 
 fn humanoid_frame(c: &mut Criterion) {
-    // A smooth path (0.3 of each half-range about the middle of the limits, 240 frames a lap);
-    // each timed call is the tracker's next frame.
-    let problem = nao_problem();
+    for (name, problem) in [("nao-urdf", nao_problem()), ("g1-urdf", g1_problem())] {
+        tracker_frame(c, name, problem);
+    }
+}
+
+/// A smooth path (0.3 of each half-range about the middle of the limits, 240 frames a lap);
+/// each timed call is the tracker's next frame.
+fn tracker_frame(c: &mut Criterion, name: &str, problem: Problem) {
     let rig = problem.rig().clone();
     let b = problem.bounds().clone();
     let tips: Vec<_> = problem.goals().iter().map(|g| g.link()).collect();
@@ -71,7 +78,7 @@ fn humanoid_frame(c: &mut Criterion) {
     let mut k = 0;
     let mut group = c.benchmark_group("urdf");
     group.sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
-    group.bench_function("nao-urdf/4-pose/tracker-frame", |bch| {
+    group.bench_function(format!("{name}/4-pose/tracker-frame"), |bch| {
         bch.iter(|| {
             k += 1;
             for (g, t) in path[k % path.len()][0].iter().enumerate() {

@@ -2,7 +2,7 @@
 //! the built-in arms with one pose goal each and seeded reachable targets, so every bench and
 //! the `kinetik compare` harness time the same problems; and the same arms loaded from URDF
 //! files written the way real descriptions are (fixed flange and tool frames), with the NAO-like
-//! humanoid's four pose goals.
+//! and G1-like humanoids' four pose goals.
 
 use kinetik_core::nalgebra::Isometry3;
 use kinetik_core::sampling::reachable_targets;
@@ -64,9 +64,18 @@ pub fn urdf_arm_cases(count: usize) -> Vec<ArmCase> {
 
 /// The NAO-like humanoid URDF with pose goals on both grippers and both soles.
 pub fn nao_problem() -> Problem {
-    let urdf = kinetik::urdf::load_file(urdf_file("nao_like.urdf"), &Default::default()).expect("the NAO URDF");
-    let tips = ["l_gripper", "r_gripper", "l_sole", "r_sole"];
-    let rig = urdf.chains("torso", &tips).expect("its chains");
+    four_pose_problem("nao_like.urdf", "torso", ["l_gripper", "r_gripper", "l_sole", "r_sole"])
+}
+
+/// The Unitree-G1-like humanoid URDF (29 DOF, all on the goal chains; 13 fixed joints) with pose
+/// goals on both hands and both soles, chains from the pelvis.
+pub fn g1_problem() -> Problem {
+    four_pose_problem("g1_like.urdf", "pelvis", ["left_hand_point", "right_hand_point", "left_sole", "right_sole"])
+}
+
+fn four_pose_problem(file: &str, base: &str, tips: [&str; 4]) -> Problem {
+    let urdf = kinetik::urdf::load_file(urdf_file(file), &Default::default()).expect("a test URDF");
+    let rig = urdf.chains(base, &tips).expect("its chains");
     let mut p = Problem::new(rig.clone());
     for t in tips {
         p.add_goal(Goal::pose(rig.link_id(t).expect("a tip"), Isometry3::identity())).expect("valid goal");
