@@ -44,7 +44,7 @@ pub use kinematics::Kinematics;
 pub use location::At;
 pub use numeric::{LENGTH_LIMIT, MAX_DOF};
 pub use options::{GoalTolerance, SolverOptions, nonneg, positive};
-pub use problem::{Bounds, GoalId, Mask, Problem, RowStructure, TermId, Workspace};
+pub use problem::{Bounds, ColumnBlock, GoalId, Mask, Problem, RowStructure, TermId, Workspace};
 pub use report::{ConstraintSlack, IterationRecord, SolveReport, Termination};
 pub use restarts::{DEFAULT_MAX_RESTARTS, RestartOptions, RestartOrder, Restarting, Stagnation, StagnationRule};
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};

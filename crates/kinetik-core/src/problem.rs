@@ -121,18 +121,34 @@ pub struct RowStructure {
     dense: Vec<(usize, usize)>,
     diagonal: Vec<usize>,
     rows: usize,
+    /// Each dense block with the columns its rows can be nonzero in, while every dense block's
+    /// are known (goals: the parameters that move their link).
+    blocks: Vec<ColumnBlock>,
+    /// Whether a dense block of unknown columns was pushed (then `blocks` means nothing).
+    unknown_columns: bool,
+}
+
+/// A dense row block and the only columns of `J` its rows can be nonzero in: a goal's rows
+/// depend only on the parameters that move its link (a humanoid's foot goal on its leg's six).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ColumnBlock {
+    /// Half-open row range `[start, end)`.
+    pub rows: (usize, usize),
+    /// The columns, increasing.
+    pub columns: Vec<usize>,
 }
 
 impl RowStructure {
     /// All `m` rows dense.
     pub fn dense(m: usize) -> Self {
         let mut s = RowStructure::default();
-        s.push(m, false);
+        s.push(m, false, None);
         s
     }
 
-    /// Appends a block of `dim` rows (diagonal: n rows, row i on θᵢ only).
-    fn push(&mut self, dim: usize, diagonal: bool) {
+    /// Appends a block of `dim` rows (diagonal: n rows, row i on θᵢ only), with the columns its
+    /// rows can be nonzero in if known.
+    fn push(&mut self, dim: usize, diagonal: bool, columns: Option<Vec<usize>>) {
         let start = self.rows;
         if diagonal {
             self.diagonal.push(start);
@@ -141,8 +157,19 @@ impl RowStructure {
                 Some(last) if last.1 == start => last.1 += dim,
                 _ => self.dense.push((start, start + dim)),
             }
+            match columns {
+                Some(columns) => self.blocks.push(ColumnBlock { rows: (start, start + dim), columns }),
+                None => self.unknown_columns = true,
+            }
         }
         self.rows += dim;
+    }
+
+    /// Every dense block with the columns it can be nonzero in, if all are known: `JᵀJ` is then
+    /// the sum of the blocks' products over their own columns (docs/design.md, "Sparse
+    /// normal equations"). `None` if some dense block's columns are not known.
+    pub fn column_blocks(&self) -> Option<&[ColumnBlock]> {
+        if self.unknown_columns { None } else { Some(&self.blocks) }
     }
 
     /// Half-open row ranges `[start, end)` of the dense rows, in order.
@@ -347,7 +374,7 @@ impl Problem {
     }
 
     /// Validates a term and appends its rows to the layout.
-    fn push_rows(&mut self, term: &dyn Term) -> Result<()> {
+    fn push_rows(&mut self, term: &dyn Term, columns: Option<Vec<usize>>) -> Result<()> {
         term.validate(&self.rig)?;
         let dim = term.dim();
         let diagonal = term.diagonal() && dim > 0;
@@ -359,14 +386,17 @@ impl Problem {
             });
         }
         self.offsets.push(self.rows);
-        self.structure.push(dim, diagonal);
+        self.structure.push(dim, diagonal, columns);
         self.rows += dim;
         Ok(())
     }
 
     /// Adds a goal. Errors: unknown link, non-finite target, negative weights.
     pub fn add_goal(&mut self, goal: Goal) -> Result<GoalId> {
-        self.push_rows(&goal)?;
+        self.rig.check_link(goal.link())?;
+        // A goal's rows depend on the parameters that move its link, and on no other.
+        let columns = (0..self.dof()).filter(|&d| self.rig.dof_moves_link(d, goal.link())).collect();
+        self.push_rows(&goal, Some(columns))?;
         self.goal_blocks.push(self.blocks.len());
         self.blocks.push(Block::Goal(self.goals.len()));
         self.goals.push(goal);
@@ -408,7 +438,7 @@ impl Problem {
             self.add_goal(goal.clone())?;
             return Ok(TermId(b));
         }
-        self.push_rows(term.as_ref())?;
+        self.push_rows(term.as_ref(), None)?;
         if term.required() {
             self.required.push(self.blocks.len());
         }

@@ -164,6 +164,48 @@ pub fn cholesky_solve(a: &mut DMatrix<f64>, b: &mut DVector<f64>, rel_tol: f64) 
     }
 }
 
+/// [`cholesky_solve`] for a matrix whose column j is zero above row `first[j]` (its envelope):
+/// the factor keeps that envelope (George and Liu, *Computer Solution of Large Sparse Positive
+/// Definite Systems*, ch. 4), so the products skip the rows outside it. An empty `first`, or
+/// n ≤ 8, is the dense [`cholesky_solve`]. The result equals the dense one but for the order of
+/// the (zero) terms left out.
+pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, first: &[usize], rel_tol: f64) -> bool {
+    let n = a.nrows();
+    if first.len() != n || n <= 8 {
+        return cholesky_solve(a, b, rel_tol);
+    }
+    let (h, x) = (a.as_mut_slice(), b.as_mut_slice());
+    let max_diag = (0..n).map(|i| h[i + i * n]).fold(0.0f64, f64::max);
+    let floor = rel_tol * max_diag;
+    for j in 0..n {
+        let fj = first[j];
+        let (done, rest) = h.split_at_mut(j * n);
+        let col_j = &mut rest[..n];
+        let mut s = 0.0;
+        for k in fj..j {
+            let w = col_j[k];
+            let u = w * done[k + k * n]; // 1/D[k]
+            s += u * w;
+            col_j[k] = u;
+        }
+        let d = col_j[j] - s;
+        if d.is_nan() || d <= floor || d <= 0.0 {
+            return false;
+        }
+        col_j[j] = 1.0 / d;
+        for (i, &fi) in first.iter().enumerate().skip(j + 1) {
+            if fi > j {
+                continue; // W[j][i] is outside column i's envelope: it stays 0
+            }
+            let lo = fi.max(fj);
+            let (cj, ci) = rest.split_at_mut((i - j) * n);
+            ci[j] -= dot(&cj[lo..j], &ci[lo..j]);
+        }
+    }
+    solve_factored(h, x, n);
+    true
+}
+
 /// [`cholesky_solve`] for small n, in plain index loops that unroll once `n` is a constant.
 #[inline(always)]
 fn ldl_small(h: &mut [f64], x: &mut [f64], n: usize, rel_tol: f64) -> bool {

@@ -45,6 +45,12 @@ pub struct NormalEquations {
     pub(crate) kw: DMatrix<f64>,
     pub(crate) yw: DVector<f64>,
     pub(crate) zw: Vec<f64>,
+    /// For more than 8 parameters whose dense row blocks all know their columns (goals): the
+    /// blocks, and the envelope of `A`, `first[j]` = the first row that can be nonzero in column
+    /// j (the factorisation keeps it: docs/design.md, "Sparse normal equations"). Empty
+    /// otherwise (dense).
+    pub(crate) blocks: Vec<kinetik_core::ColumnBlock>,
+    pub(crate) first: Vec<usize>,
 }
 
 impl NormalEquations {
@@ -72,16 +78,18 @@ impl NormalEquations {
             kw: DMatrix::zeros(0, 0),
             yw: DVector::zeros(0),
             zw: Vec::new(),
+            blocks: Vec::new(),
+            first: Vec::new(),
         }
     }
 
     /// Buffers for n parameters and the m rows of `structure`: with diagonal blocks the dual
     /// form is the Woodbury form over the dense rows (see [`solve_dual`](Self::solve_dual)).
     pub fn with_structure(n: usize, m: usize, structure: &kinetik_core::RowStructure) -> Self {
+        let mut ne = Self::with_sparsity(n, if structure.diagonal_blocks().is_empty() { m } else { 0 }, structure);
         if structure.diagonal_blocks().is_empty() {
-            return Self::with_residuals(n, m);
+            return ne;
         }
-        let mut ne = Self::with_residuals(n, 0);
         {
             ne.dense_rows = structure.dense_ranges().iter().flat_map(|&(a, b)| a..b).collect();
             let md = ne.dense_rows.len();
@@ -91,6 +99,37 @@ impl NormalEquations {
             ne.zw = vec![0.0; n];
         }
         ne
+    }
+
+    /// [`with_residuals`](Self::with_residuals), with the column blocks of `structure` kept
+    /// where they pay: above 8 parameters (the unrolled dense kernels below) and when the
+    /// envelope of `A` holds at most half of its upper triangle.
+    fn with_sparsity(n: usize, m: usize, structure: &kinetik_core::RowStructure) -> Self {
+        let mut ne = Self::with_residuals(n, m);
+        let Some(blocks) = structure.column_blocks() else { return ne };
+        if n <= 8 {
+            return ne;
+        }
+        let mut first: Vec<usize> = (0..n).collect();
+        for b in blocks {
+            if let Some(&lo) = b.columns.first() {
+                for &c in &b.columns {
+                    first[c] = first[c].min(lo);
+                }
+            }
+        }
+        let envelope: usize = first.iter().enumerate().map(|(j, f)| j - f + 1).sum();
+        if 2 * envelope <= n * (n + 1) / 2 {
+            ne.blocks = blocks.to_vec();
+            ne.first = first;
+        }
+        ne
+    }
+
+    /// Whether `JᵀJ`, `Jᵀr` and the factorisation use the rows' column blocks (see
+    /// [`RowStructure::column_blocks`](kinetik_core::RowStructure::column_blocks)).
+    pub fn uses_column_blocks(&self) -> bool {
+        !self.blocks.is_empty()
     }
 
     /// Whether the Woodbury form (diagonal blocks present) is the dual form of these buffers.
@@ -132,7 +171,28 @@ impl NormalEquations {
             6 => gradient_by_rows(js, rs, m, 6, structure, g),
             7 => gradient_by_rows(js, rs, m, 7, structure, g),
             8 => gradient_by_rows(js, rs, m, 8, structure, g),
+            _ if !self.blocks.is_empty() => self.gradient_by_blocks(ws),
             _ => self.gradient_by_columns(ws),
+        }
+    }
+
+    /// `g = Jᵀr` over each dense block's own columns, plus the diagonal blocks.
+    fn gradient_by_blocks(&mut self, ws: &Workspace) {
+        let (j, r) = (ws.jacobian(), ws.residual());
+        let m = j.nrows();
+        let (js, rs) = (j.as_slice(), r.as_slice());
+        let g = self.g.as_mut_slice();
+        g.fill(0.0);
+        for b in &self.blocks {
+            let (s, e) = b.rows;
+            for &i in &b.columns {
+                g[i] += dot(&js[i * m + s..i * m + e], &rs[s..e]);
+            }
+        }
+        for &d in ws.structure().diagonal_blocks() {
+            for (i, gi) in g.iter_mut().enumerate() {
+                *gi += js[d + i + i * m] * rs[d + i];
+            }
         }
     }
 
@@ -169,7 +229,39 @@ impl NormalEquations {
             6 => hessian_by_rows(js, m, 6, st, a),
             7 => hessian_by_rows(js, m, 7, st, a),
             8 => hessian_by_rows(js, m, 8, st, a),
+            _ if !self.blocks.is_empty() => self.hessian_by_blocks(ws),
             _ => self.hessian_by_columns(ws),
+        }
+    }
+
+    /// `A = JᵀJ` as the sum of each dense block's product over its own columns (a humanoid's
+    /// limbs share only the trunk's columns), plus the diagonal blocks; then mirrored.
+    fn hessian_by_blocks(&mut self, ws: &Workspace) {
+        let j = ws.jacobian();
+        let (m, n) = (j.nrows(), j.ncols());
+        let js = j.as_slice();
+        let a = self.a.as_mut_slice();
+        a.fill(0.0);
+        for b in &self.blocks {
+            let (s, e) = b.rows;
+            for (x, &i) in b.columns.iter().enumerate() {
+                let ci = &js[i * m + s..i * m + e];
+                for &k in &b.columns[x..] {
+                    // Upper triangle: A[i][k], i ≤ k, column-major.
+                    a[i + k * n] += dot(ci, &js[k * m + s..k * m + e]);
+                }
+            }
+        }
+        for &d in ws.structure().diagonal_blocks() {
+            for i in 0..n {
+                let x = js[d + i + i * m];
+                a[i + i * n] += x * x;
+            }
+        }
+        for k in 0..n {
+            for i in 0..k {
+                a[k + i * n] = a[i + k * n];
+            }
         }
     }
 

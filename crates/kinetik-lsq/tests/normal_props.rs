@@ -8,7 +8,7 @@ use kinetik_core::kinematics::link_pose;
 use kinetik_core::nalgebra::{DMatrix, DVector, Point3};
 use kinetik_core::{GaussianPrior, Goal, JointLimitPenalty, LinkId, PosePrior, Problem, Regularization};
 use kinetik_lsq::NormalEquations;
-use kinetik_lsq::linalg::cholesky_solve;
+use kinetik_lsq::linalg::{cholesky_solve, cholesky_solve_envelope};
 use kinetik_testkit::strategies::rig_and_q;
 use proptest::prelude::*;
 
@@ -148,6 +148,61 @@ proptest! {
         });
         let d = (&wood.step - &s).amax();
         prop_assert!(d <= 1e-7 * (1.0 + s.amax()), "Woodbury and primal steps differ by {d} (blocks {kinds:?})");
+    }
+
+    /// With goals on several links of a random tree (and diagonal blocks at times), `JᵀJ` and
+    /// `Jᵀr` formed from the goals' column blocks equal nalgebra's full products, and the
+    /// envelope factorisation solves `(JᵀJ + λI) x = b` as nalgebra's Cholesky does: the
+    /// blocks' columns leave out no nonzero of J, and the factor keeps to the envelope.
+    #[test]
+    fn column_blocks_give_the_full_products_and_solve(
+        (rig, q) in rig_and_q(20),
+        picks in prop::collection::vec((0usize..1000, any::<bool>()), 1..5),
+        diagonal in any::<bool>(),
+        ridge in 1e-4f64..1.0,
+    ) {
+        let n = rig.dof();
+        let mut p = Problem::new(rig.clone());
+        for &(l, pose) in &picks {
+            let link = LinkId::new(1 + l % (rig.link_count() - 1));
+            let target = link_pose(&rig, link, &q.iter().map(|x| x + 0.2).collect::<Vec<_>>()).unwrap();
+            let goal = if pose { Goal::pose(link, target) } else { Goal::position(link, Point3::from(target.translation.vector)) };
+            p.add_goal(goal).unwrap();
+        }
+        if diagonal {
+            p.add_term(Regularization::new(vec![0.3; n], vec![0.1; n])).unwrap();
+        }
+        let mut ws = p.workspace();
+        p.evaluate(&q, &mut ws, true).unwrap();
+        let j = ws.jacobian().clone();
+        let r = ws.residual().clone();
+        let (a_ref, g_ref) = (j.transpose() * &j, j.transpose() * &r);
+        let mut ne = NormalEquations::with_structure(n, p.residual_dim(), ws.structure());
+        ne.assemble(&ws);
+        let scale = 1.0 + a_ref.amax();
+        let da = (&ne.a - &a_ref).amax();
+        let dg = (&ne.g - &g_ref).amax();
+        let sparse = ne.uses_column_blocks();
+        prop_assert!(da <= 1e-12 * scale, "JᵀJ off by {da} (n {n}, sparse {sparse})");
+        prop_assert!(dg <= 1e-12 * (1.0 + g_ref.amax()), "Jᵀr off by {dg} (n {n}, sparse {sparse})");
+        prop_assert_eq!(&ne.a, &ne.a.transpose());
+        // The envelope from the blocks, as the buffers compute it.
+        let mut first: Vec<usize> = (0..n).collect();
+        for b in ws.structure().column_blocks().unwrap() {
+            if let Some(&lo) = b.columns.first() {
+                for &c in &b.columns {
+                    first[c] = first[c].min(lo);
+                }
+            }
+        }
+        let a0 = &a_ref + DMatrix::identity(n, n) * ridge;
+        let b0 = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
+        let reference = a0.clone().cholesky().expect("SPD by construction").solve(&b0);
+        let (mut a, mut x) = (a0.clone(), b0.clone());
+        prop_assert!(cholesky_solve_envelope(&mut a, &mut x, &first, 1e-14));
+        let cond = a0.clone().symmetric_eigenvalues().amax() / ridge;
+        let d = (&x - &reference).amax();
+        prop_assert!(d <= 1e-13 * cond * (1.0 + reference.amax()), "n {n}: off by {d}, cond {cond:e}");
     }
 
     #[test]
