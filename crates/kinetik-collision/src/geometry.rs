@@ -43,6 +43,53 @@ fn nalgebra_center(a: &Point3<f64>, b: &Point3<f64>) -> Point3<f64> {
     Point3::from((a.coords + b.coords) * 0.5)
 }
 
+/// An axis-aligned box, as its centre and half extents: the broad phase's bound on a core
+/// segment or an obstacle (docs/collision.md, "Broad phase").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aabb {
+    /// The centre.
+    pub centre: Point3<f64>,
+    /// Half the side lengths, ≥ 0.
+    pub half: Vector3<f64>,
+}
+
+impl Aabb {
+    /// The smallest box containing the segment `a–b` (its centre is the segment's midpoint).
+    #[inline]
+    pub fn of_segment(a: &Point3<f64>, b: &Point3<f64>) -> Aabb {
+        Aabb { centre: nalgebra_center(a, b), half: (b - a).abs() * 0.5 }
+    }
+
+    /// The squared distance between two boxes: 0 when they overlap, NaN when either is not
+    /// finite (so that a NaN pose is never skipped). Any two points, one in each box, are at
+    /// least its square root apart.
+    #[inline]
+    pub fn gap_squared(&self, other: &Aabb) -> f64 {
+        let mut sum = 0.0;
+        for k in 0..3 {
+            let d = (self.centre[k] - other.centre[k]).abs() - self.half[k] - other.half[k];
+            // max(d, 0), exact, and NaN stays NaN (f64::max would drop it).
+            let gap = 0.5 * (d + d.abs());
+            sum += gap * gap;
+        }
+        sum
+    }
+}
+
+/// Whether a gap whose square is `gap_squared` is at least `t` (> 0), or, for `t ≤ 0`, whether
+/// there is a gap at all; false for NaN.
+#[inline]
+pub(crate) fn gap_at_least(gap_squared: f64, t: f64) -> bool {
+    if t > 0.0 { gap_squared >= t * t } else { gap_squared > 0.0 }
+}
+
+/// Slack added to a bounding box's half extents so that rounding in the boxes and in the
+/// distances they bound cannot make a skipped pair nearer than its bound: an absolute nanometre
+/// and a relative 1e-12 of the coordinates.
+fn rounding_allowance(centre: &Point3<f64>, half: &Vector3<f64>) -> f64 {
+    1e-9 + 1e-12 * (centre.coords.abs().max() + half.max())
+}
+
 /// An obstacle's shape in its own frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ObstacleShape {
@@ -94,6 +141,29 @@ impl Obstacle {
             ObstacleShape::Cylinder { radius, half_length } => radius.hypot(half_length),
             ObstacleShape::HalfSpace => f64::INFINITY,
         }
+    }
+
+    /// An axis-aligned box in the base frame that contains the shape, grown by a rounding
+    /// allowance; `None` for a half-space (unbounded; its exact distance is as cheap as a box
+    /// test anyway).
+    pub fn aabb(&self) -> Option<Aabb> {
+        let r = self.pose.rotation.to_rotation_matrix();
+        let r = r.matrix();
+        let axis = r.column(2).abs();
+        let half = match self.shape {
+            ObstacleShape::Sphere { radius } => Vector3::repeat(radius),
+            // Each base axis sees the box's three half sides through |R|.
+            ObstacleShape::Box { half } => r.abs() * half,
+            ObstacleShape::Capsule { radius, half_length } => axis * half_length + Vector3::repeat(radius),
+            // The end discs reach radius·√(1 − aₖ²) along base axis k.
+            ObstacleShape::Cylinder { radius, half_length } => {
+                axis * half_length + axis.map(|a| radius * (1.0 - a * a).max(0.0).sqrt())
+            }
+            ObstacleShape::HalfSpace => return None,
+        };
+        let centre = Point3::from(self.pose.translation.vector);
+        let pad = rounding_allowance(&centre, &half);
+        Some(Aabb { centre, half: half.add_scalar(pad) })
     }
 
     /// A lower bound of the distance from the capsule whose bounding sphere is `(c, r)` to
@@ -243,6 +313,20 @@ pub fn capsule_obstacle_below(c: &Capsule, o: &Obstacle, above: f64) -> Approach
         ObstacleShape::Box { .. } | ObstacleShape::Cylinder { .. } => {
             let inv = o.pose.inverse();
             let (la, lb) = (inv * c.a, inv * c.b);
+            // In the shape's frame its box is tight: a gap from the core's box to it of at least
+            // `above` plus the radius settles a far pair before any search.
+            let half = match o.shape {
+                ObstacleShape::Box { half } => half,
+                ObstacleShape::Cylinder { radius, half_length } => Vector3::new(radius, radius, half_length),
+                _ => unreachable!("a box or a cylinder"),
+            };
+            let shape =
+                Aabb { centre: Point3::origin(), half: half.add_scalar(rounding_allowance(&Point3::origin(), &half)) };
+            let gap_squared = Aabb::of_segment(&la, &lb).gap_squared(&shape);
+            if above < f64::INFINITY && gap_at_least(gap_squared, above + c.radius) {
+                let distance = above.max(gap_squared.sqrt() - c.radius);
+                return Approach { distance, point_a: c.a, point_b: c.a, normal: Vector3::zeros() };
+            }
             let (phi, grad, t) = minimise_along(&la, &lb, above + c.radius, |p| sdf(&o.shape, p));
             let p = lerp(&c.a, &c.b, t);
             Approach { distance: phi - c.radius, point_a: p, point_b: p, normal: -(o.pose.rotation * grad) }

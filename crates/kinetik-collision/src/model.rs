@@ -10,7 +10,7 @@ use kinetik_urdf::{Geometry, Urdf};
 
 use crate::error::{CollisionError, MeshError};
 use crate::fit::bounding_capsule;
-use crate::geometry::{Approach, Capsule, Obstacle, capsule_capsule, capsule_obstacle_below};
+use crate::geometry::{Aabb, Approach, Capsule, Obstacle, capsule_capsule, capsule_obstacle_below, gap_at_least};
 use crate::mesh;
 
 /// The most `<collision>` elements a model takes: 1000 (self pairs grow as their square; real
@@ -73,6 +73,11 @@ pub struct CollisionModel {
     pairs: Vec<Pair>,
     /// Self pairs left out because they overlap at the reference pose (link names).
     overlapping: Vec<(String, String)>,
+    /// Each obstacle's box in the base frame (`None`: unbounded), for the broad phase.
+    obstacle_boxes: Vec<Option<Aabb>>,
+    /// Half of each body's core length, grown against rounding: the radius of the sphere about
+    /// the core's midpoint that holds the core, for the self pairs' sphere test.
+    half_lengths: Vec<f64>,
 }
 
 impl CollisionModel {
@@ -198,7 +203,15 @@ impl CollisionModel {
             }
         }
         let obstacle_names = (1..=obstacles.len()).map(|i| format!("obstacle {i}")).collect();
-        CollisionModel { bodies, obstacles, obstacle_names, pairs, overlapping }
+        let obstacle_boxes = obstacles.iter().map(Obstacle::aabb).collect();
+        let half_lengths = bodies
+            .iter()
+            .map(|b| {
+                let h = 0.5 * (b.capsule.b - b.capsule.a).norm();
+                h * (1.0 + 1e-12) + 1e-9
+            })
+            .collect();
+        CollisionModel { bodies, obstacles, obstacle_names, pairs, overlapping, obstacle_boxes, half_lengths }
     }
 
     /// The bodies.
@@ -256,9 +269,10 @@ impl CollisionModel {
         Placed { model: self, k, cache: [empty; CACHE], cached: false }
     }
 
-    /// A lower bound of pair `index`'s clearance from bounding spheres (for skipping far pairs).
-    pub fn lower_bound(&self, k: &Kinematics, index: usize) -> f64 {
-        self.unplaced(k).lower_bound(index)
+    /// Whether the broad phase settles that pair `index`'s clearance is at least `limit` for the
+    /// frames `k`, without computing it (see [`Placed::skips`]).
+    pub fn skips(&self, k: &Kinematics, index: usize, limit: f64) -> bool {
+        self.unplaced(k).skips(index, limit)
     }
 
     /// Pair `index`'s closest approach for the frames `k` (base frame).
@@ -271,7 +285,7 @@ impl CollisionModel {
         let p = self.placed(k);
         // NaN counts as overlapping: it is never ≥ 0.
         let apart = |d: f64| d >= 0.0;
-        (0..self.pairs.len()).any(|i| !apart(p.lower_bound(i)) && !apart(p.approach(i, 0.0).distance))
+        (0..self.pairs.len()).any(|i| !p.skips(i, 0.0) && !apart(p.approach(i, 0.0).distance))
     }
 
     /// The smallest clearance over every pair and the pair, for the frames `k`; `None`
@@ -281,7 +295,7 @@ impl CollisionModel {
         let mut best: Option<(f64, usize)> = None;
         for i in 0..self.pairs.len() {
             let limit = best.map_or(f64::INFINITY, |(d, _)| d);
-            if p.lower_bound(i) >= limit {
+            if best.is_some() && p.skips(i, limit) {
                 continue;
             }
             let d = p.approach(i, limit).distance;
@@ -310,17 +324,31 @@ impl Placed<'_> {
         if self.cached { self.cache[i] } else { self.model.world_capsule(self.k, i) }
     }
 
-    /// A lower bound of pair `index`'s clearance: the obstacle's signed distance at the body's
-    /// bounding-sphere centre minus its radius, or two bounding spheres' distance.
+    /// Whether pair `index`'s clearance is known to be at least `limit` from bounding volumes
+    /// alone (the broad phase; docs/collision.md, "Broad phase"). Never true for a pair nearer
+    /// than `limit`, nor for a pose that is not finite. Obstacle pairs: the gap from the box of
+    /// the body's core to the obstacle's box in the base frame, less the body's radius. Self
+    /// pairs: the gap between the two cores' boxes, or the distance of the cores' midpoints
+    /// less their half lengths, less both radii.
     #[inline]
-    pub fn lower_bound(&self, index: usize) -> f64 {
+    pub fn skips(&self, index: usize, limit: f64) -> bool {
         let p = self.model.pairs[index];
-        let (ca, ra) = self.capsule(p.a).bounding_sphere();
+        let a = self.capsule(p.a);
+        let core = Aabb::of_segment(&a.a, &a.b);
         match p.b {
-            Other::Obstacle(o) => self.model.obstacles[o].lower_bound(&ca, ra),
+            Other::Obstacle(o) => match &self.model.obstacle_boxes[o] {
+                Some(b) => gap_at_least(core.gap_squared(b), limit + a.radius),
+                None => false,
+            },
             Other::Body(j) => {
-                let (cb, rb) = self.capsule(j).bounding_sphere();
-                (ca - cb).norm() - ra - rb
+                let b = self.capsule(j);
+                let other = Aabb::of_segment(&b.a, &b.b);
+                let t = limit + a.radius + b.radius;
+                if gap_at_least(core.gap_squared(&other), t) {
+                    return true;
+                }
+                let reach = t + self.model.half_lengths[p.a] + self.model.half_lengths[j];
+                reach > 0.0 && (core.centre - other.centre).norm_squared() >= reach * reach
             }
         }
     }

@@ -21,7 +21,8 @@ pub const MAX_ROWS: usize = 16;
 
 /// Residuals `(1/√μ)·min(0, dₖ − margin)` for the (at most [`MAX_ROWS`]) pairs closest within
 /// the margin, with the exact Jacobian `(1/√μ)·n·(J_b − J_a)` from the witness points. Pairs
-/// whose bounding spheres are more than the margin apart cost one sphere test. The term is
+/// whose bounding boxes are more than the margin apart cost one box test (the broad phase,
+/// [`Placed::skips`](crate::Placed::skips)). The term is
 /// [required](Term::required): a solve succeeds only where every pair's clearance is ≥ 0
 /// (no penetration of kinetik's geometry; the margin is the aim, not the test).
 #[derive(Debug, Clone)]
@@ -108,7 +109,7 @@ impl Term for ClearanceTerm {
         let mut count = 0;
         let placed = self.model.placed(k);
         for i in 0..self.model.pairs().len() {
-            if placed.lower_bound(i) >= self.margin {
+            if placed.skips(i, self.margin) {
                 continue;
             }
             let ap = placed.approach(i, self.margin);
