@@ -60,6 +60,13 @@ impl Aabb {
         Aabb { centre: nalgebra_center(a, b), half: (b - a).abs() * 0.5 }
     }
 
+    /// The smallest box holding both.
+    pub fn union(&self, other: &Aabb) -> Aabb {
+        let lo = (self.centre.coords - self.half).inf(&(other.centre.coords - other.half));
+        let hi = (self.centre.coords + self.half).sup(&(other.centre.coords + other.half));
+        Aabb { centre: Point3::from((lo + hi) * 0.5), half: (hi - lo) * 0.5 }
+    }
+
     /// The squared distance between two boxes: 0 when they overlap, NaN when either is not
     /// finite (so that a NaN pose is never skipped). Any two points, one in each box, are at
     /// least its square root apart.

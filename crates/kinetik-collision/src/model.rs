@@ -75,6 +75,12 @@ pub struct CollisionModel {
     overlapping: Vec<(String, String)>,
     /// Each obstacle's box in the base frame (`None`: unbounded), for the broad phase.
     obstacle_boxes: Vec<Option<Aabb>>,
+    /// The box holding every bounded obstacle's box (`None`: no bounded obstacle): a body
+    /// beyond it skips them all with one test.
+    scene_box: Option<Aabb>,
+    /// How many pairs are obstacle pairs: they come first, one block of every obstacle in
+    /// order per body.
+    obstacle_pairs: usize,
     /// Half of each body's core length, grown against rounding: the radius of the sphere about
     /// the core's midpoint that holds the core, for the self pairs' sphere test.
     half_lengths: Vec<f64>,
@@ -203,7 +209,10 @@ impl CollisionModel {
             }
         }
         let obstacle_names = (1..=obstacles.len()).map(|i| format!("obstacle {i}")).collect();
-        let obstacle_boxes = obstacles.iter().map(Obstacle::aabb).collect();
+        let obstacle_boxes: Vec<Option<Aabb>> = obstacles.iter().map(Obstacle::aabb).collect();
+        let scene_box = obstacle_boxes.iter().flatten().copied().reduce(|a, b| a.union(&b));
+        let obstacle_pairs = pairs.iter().take_while(|p| matches!(p.b, Other::Obstacle(_))).count();
+        debug_assert!(pairs[obstacle_pairs..].iter().all(|p| matches!(p.b, Other::Body(_))));
         let half_lengths = bodies
             .iter()
             .map(|b| {
@@ -211,7 +220,17 @@ impl CollisionModel {
                 h * (1.0 + 1e-12) + 1e-9
             })
             .collect();
-        CollisionModel { bodies, obstacles, obstacle_names, pairs, overlapping, obstacle_boxes, half_lengths }
+        CollisionModel {
+            bodies,
+            obstacles,
+            obstacle_names,
+            pairs,
+            overlapping,
+            obstacle_boxes,
+            scene_box,
+            obstacle_pairs,
+            half_lengths,
+        }
     }
 
     /// The bodies.
@@ -349,6 +368,35 @@ impl Placed<'_> {
                 }
                 let reach = t + self.model.half_lengths[p.a] + self.model.half_lengths[j];
                 reach > 0.0 && (core.centre - other.centre).norm_squared() >= reach * reach
+            }
+        }
+    }
+
+    /// Calls `visit` with the index of every pair, in order, that [`skips`](Self::skips) would
+    /// not skip at `limit`, with less work: each body's core box is formed once, and a body
+    /// beyond the box of all bounded obstacles skips them all with one test.
+    #[inline]
+    pub fn candidates(&self, limit: f64, mut visit: impl FnMut(usize)) {
+        let m = self.model;
+        let n = m.obstacles.len();
+        for start in (0..m.obstacle_pairs).step_by(n.max(1)) {
+            let body = self.capsule(m.pairs[start].a);
+            let core = Aabb::of_segment(&body.a, &body.b);
+            let t = limit + body.radius;
+            let near_scene = m.scene_box.is_some_and(|b| !gap_at_least(core.gap_squared(&b), t));
+            for (o, bounds) in m.obstacle_boxes.iter().enumerate() {
+                let skip = match bounds {
+                    Some(b) => !near_scene || gap_at_least(core.gap_squared(b), t),
+                    None => false,
+                };
+                if !skip {
+                    visit(start + o);
+                }
+            }
+        }
+        for i in m.obstacle_pairs..m.pairs.len() {
+            if !self.skips(i, limit) {
+                visit(i);
             }
         }
     }

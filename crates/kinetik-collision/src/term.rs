@@ -108,18 +108,15 @@ impl Term for ClearanceTerm {
         let mut kept = [(0usize, none); MAX_ROWS];
         let mut count = 0;
         let placed = self.model.placed(k);
-        for i in 0..self.model.pairs().len() {
-            if placed.skips(i, self.margin) {
-                continue;
-            }
+        placed.candidates(self.margin, |i| {
             let ap = placed.approach(i, self.margin);
             // A NaN distance is kept (and fails the solve's finiteness tests).
             if ap.distance >= self.margin {
-                continue;
+                return;
             }
             let d = ap.distance;
             if count == self.rows && d >= kept[count - 1].1.distance {
-                continue;
+                return;
             }
             let mut at = count.min(self.rows - 1);
             while at > 0 && (d < kept[at - 1].1.distance || d.is_nan()) {
@@ -128,7 +125,7 @@ impl Term for ClearanceTerm {
             }
             kept[at] = (i, ap);
             count = (count + 1).min(self.rows);
-        }
+        });
         r.fill(0.0);
         for (row, (_, ap)) in kept.iter().enumerate().take(count) {
             r[row] = self.scale * (ap.distance - self.margin);

@@ -45,18 +45,24 @@ fn arm() -> &'static (Rig, CollisionModel) {
     })
 }
 
-/// Every pair the broad phase skips at `limit` for the frames `k` is at least `limit` apart by
-/// the exact query. Returns how many pairs were skipped.
-fn check_skips(model: &CollisionModel, k: &Kinematics, limit: f64) -> Result<usize, TestCaseError> {
-    let mut skipped = 0;
+/// Every pair the broad phase skips at `limit` for the frames `k`, pair by pair (`skips`) or in
+/// a sweep (`candidates`, which visits pairs once each, in order), is at least `limit` apart by
+/// the exact query.
+fn check_skips(model: &CollisionModel, k: &Kinematics, limit: f64) -> Result<(), TestCaseError> {
+    let mut visited = Vec::new();
+    model.placed(k).candidates(limit, |i| visited.push(i));
+    prop_assert!(visited.windows(2).all(|w| w[0] < w[1]), "not in order: {visited:?}");
     for i in 0..model.pairs().len() {
+        let d = model.approach(k, i).distance;
+        let names = model.pair_names(i);
         if model.skips(k, i, limit) {
-            let d = model.approach(k, i).distance;
-            prop_assert!(d >= limit, "pair {i} {:?} skipped at limit {limit}, clearance {d}", model.pair_names(i));
-            skipped += 1;
+            prop_assert!(d >= limit, "pair {i} {names:?} skipped at limit {limit}, clearance {d}");
+        }
+        if visited.binary_search(&i).is_err() {
+            prop_assert!(d >= limit, "pair {i} {names:?} not visited at limit {limit}, clearance {d}");
         }
     }
-    Ok(skipped)
+    Ok(())
 }
 
 /// A 5-joint spatial chain (links 0.3 m along x) with a capsule of random radius along each link.
@@ -157,7 +163,7 @@ proptest! {
 }
 
 /// The property above is not vacuous: over seeded configurations of the arm in the shelf, the
-/// broad phase skips most pairs that are far beyond the margin, and no pair within it.
+/// term's sweep skips most pairs that are far beyond the margin, and no pair within it.
 #[test]
 fn the_broad_phase_skips_far_pairs() {
     let (rig, model) = arm();
@@ -169,9 +175,11 @@ fn the_broad_phase_skips_far_pairs() {
     for _ in 0..500 {
         kinetik_core::sampling::sample_within(&bounds, &mut rng, &mut q);
         k.update(rig, &q).unwrap();
+        let mut visited = Vec::new();
+        model.placed(&k).candidates(0.005, |i| visited.push(i));
         for i in 0..model.pairs().len() {
             let d = model.approach(&k, i).distance;
-            let skipped = model.skips(&k, i, 0.005);
+            let skipped = visited.binary_search(&i).is_err();
             if d >= 0.1 {
                 far += 1;
                 far_skipped += usize::from(skipped);
