@@ -21,7 +21,8 @@ pub const MAX_ROWS: usize = 16;
 
 /// Residuals `(1/√μ)·min(0, dₖ − margin)` for the (at most [`MAX_ROWS`]) pairs closest within
 /// the margin, with the exact Jacobian `(1/√μ)·n·(J_b − J_a)` from the witness points. Pairs
-/// whose bounding spheres are more than the margin apart cost one sphere test. The term is
+/// whose bounding boxes are more than the margin apart cost one box test (the broad phase,
+/// [`Placed::skips`](crate::Placed::skips)). The term is
 /// [required](Term::required): a solve succeeds only where every pair's clearance is ≥ 0
 /// (no penetration of kinetik's geometry; the margin is the aim, not the test).
 #[derive(Debug, Clone)]
@@ -107,18 +108,15 @@ impl Term for ClearanceTerm {
         let mut kept = [(0usize, none); MAX_ROWS];
         let mut count = 0;
         let placed = self.model.placed(k);
-        for i in 0..self.model.pairs().len() {
-            if placed.lower_bound(i) >= self.margin {
-                continue;
-            }
+        placed.candidates(self.margin, |i| {
             let ap = placed.approach(i, self.margin);
             // A NaN distance is kept (and fails the solve's finiteness tests).
             if ap.distance >= self.margin {
-                continue;
+                return;
             }
             let d = ap.distance;
             if count == self.rows && d >= kept[count - 1].1.distance {
-                continue;
+                return;
             }
             let mut at = count.min(self.rows - 1);
             while at > 0 && (d < kept[at - 1].1.distance || d.is_nan()) {
@@ -127,7 +125,7 @@ impl Term for ClearanceTerm {
             }
             kept[at] = (i, ap);
             count = (count + 1).min(self.rows);
-        }
+        });
         r.fill(0.0);
         for (row, (_, ap)) in kept.iter().enumerate().take(count) {
             r[row] = self.scale * (ap.distance - self.margin);
