@@ -33,7 +33,7 @@ impl NormalEquations {
         let n = self.dim();
         self.form_system(&damping);
         // Fast path: plain Cholesky; a singular system falls back to the pivoted factorisation.
-        let rank = if cholesky_solve_envelope(&mut self.h, &mut self.step, &self.first, rel_tol) {
+        let rank = if cholesky_solve_envelope(&mut self.h, &mut self.step, &self.envelope, rel_tol) {
             n
         } else {
             self.form_system(&damping);

@@ -164,16 +164,52 @@ pub fn cholesky_solve(a: &mut DMatrix<f64>, b: &mut DVector<f64>, rel_tol: f64) 
     }
 }
 
-/// [`cholesky_solve`] for a matrix whose column j is zero above row `first[j]` (its envelope):
-/// the factor keeps that envelope (George and Liu, *Computer Solution of Large Sparse Positive
-/// Definite Systems*, ch. 4), so the products skip the rows outside it. An empty `first`, or
-/// n ≤ 8, is the dense [`cholesky_solve`]. The result equals the dense one but for the order of
-/// the (zero) terms left out.
-pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, first: &[usize], rel_tol: f64) -> bool {
+/// The envelope of a symmetric matrix: column j is zero above row `first[j]`. Also lists, for
+/// each column j, the later columns whose envelope reaches row j (the only ones step j of the
+/// factorisation updates), so the factorisation visits no column it leaves unchanged.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Envelope {
+    first: Vec<usize>,
+    /// Columns i > j with `first[i] ≤ j`, for column j at `reach[start[j]..start[j + 1]]`.
+    start: Vec<usize>,
+    reach: Vec<usize>,
+}
+
+impl Envelope {
+    /// The envelope with first rows `first` (`first[j] ≤ j`).
+    pub fn new(first: Vec<usize>) -> Self {
+        let n = first.len();
+        let (mut start, mut reach) = (Vec::with_capacity(n + 1), Vec::new());
+        for j in 0..n {
+            start.push(reach.len());
+            reach.extend((j + 1..n).filter(|&i| first[i] <= j));
+        }
+        start.push(reach.len());
+        Envelope { first, start, reach }
+    }
+
+    /// Number of columns (0: no envelope, dense).
+    pub fn len(&self) -> usize {
+        self.first.len()
+    }
+
+    /// Whether there is no envelope (the dense factorisation is used).
+    pub fn is_empty(&self) -> bool {
+        self.first.is_empty()
+    }
+}
+
+/// [`cholesky_solve`] for a matrix within `envelope`: the factor keeps the envelope (George and
+/// Liu, *Computer Solution of Large Sparse Positive Definite Systems*, ch. 4), so the products
+/// skip the rows outside it and the columns it does not reach. An empty envelope, or n ≤ 8, is
+/// the dense [`cholesky_solve`]. The result equals the dense one but for the order of the (zero)
+/// terms left out.
+pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, envelope: &Envelope, rel_tol: f64) -> bool {
     let n = a.nrows();
-    if first.len() != n || n <= 8 {
+    if envelope.len() != n || n <= 8 {
         return cholesky_solve(a, b, rel_tol);
     }
+    let first = &envelope.first;
     let (h, x) = (a.as_mut_slice(), b.as_mut_slice());
     let max_diag = (0..n).map(|i| h[i + i * n]).fold(0.0f64, f64::max);
     let floor = rel_tol * max_diag;
@@ -193,11 +229,9 @@ pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, first
             return false;
         }
         col_j[j] = 1.0 / d;
-        for (i, &fi) in first.iter().enumerate().skip(j + 1) {
-            if fi > j {
-                continue; // W[j][i] is outside column i's envelope: it stays 0
-            }
-            let lo = fi.max(fj);
+        // W[j][i] for the columns whose envelope reaches row j; the others' stay 0.
+        for &i in &envelope.reach[envelope.start[j]..envelope.start[j + 1]] {
+            let lo = first[i].max(fj);
             let (cj, ci) = rest.split_at_mut((i - j) * n);
             ci[j] -= dot(&cj[lo..j], &ci[lo..j]);
         }

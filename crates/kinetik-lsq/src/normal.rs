@@ -50,7 +50,7 @@ pub struct NormalEquations {
     /// j (the factorisation keeps it: docs/design.md, "Sparse normal equations"). Empty
     /// otherwise (dense).
     pub(crate) blocks: Vec<kinetik_core::ColumnBlock>,
-    pub(crate) first: Vec<usize>,
+    pub(crate) envelope: crate::linalg::Envelope,
 }
 
 impl NormalEquations {
@@ -79,7 +79,7 @@ impl NormalEquations {
             yw: DVector::zeros(0),
             zw: Vec::new(),
             blocks: Vec::new(),
-            first: Vec::new(),
+            envelope: Default::default(),
         }
     }
 
@@ -121,7 +121,7 @@ impl NormalEquations {
         let envelope: usize = first.iter().enumerate().map(|(j, f)| j - f + 1).sum();
         if 2 * envelope <= n * (n + 1) / 2 {
             ne.blocks = blocks.to_vec();
-            ne.first = first;
+            ne.envelope = crate::linalg::Envelope::new(first);
         }
         ne
     }
@@ -258,9 +258,12 @@ impl NormalEquations {
                 a[i + i * n] += x * x;
             }
         }
-        for k in 0..n {
-            for i in 0..k {
-                a[k + i * n] = a[i + k * n];
+        // Mirror the blocks' entries only: the rest of A is zero on both sides.
+        for b in &self.blocks {
+            for (x, &i) in b.columns.iter().enumerate() {
+                for &k in &b.columns[x + 1..] {
+                    a[k + i * n] = a[i + k * n];
+                }
             }
         }
     }

@@ -8,7 +8,7 @@ use kinetik_core::kinematics::link_pose;
 use kinetik_core::nalgebra::{DMatrix, DVector, Point3};
 use kinetik_core::{GaussianPrior, Goal, JointLimitPenalty, LinkId, PosePrior, Problem, Regularization};
 use kinetik_lsq::NormalEquations;
-use kinetik_lsq::linalg::{cholesky_solve, cholesky_solve_envelope};
+use kinetik_lsq::linalg::{Envelope, cholesky_solve, cholesky_solve_envelope};
 use kinetik_testkit::strategies::rig_and_q;
 use proptest::prelude::*;
 
@@ -199,7 +199,7 @@ proptest! {
         let b0 = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
         let reference = a0.clone().cholesky().expect("SPD by construction").solve(&b0);
         let (mut a, mut x) = (a0.clone(), b0.clone());
-        prop_assert!(cholesky_solve_envelope(&mut a, &mut x, &first, 1e-14));
+        prop_assert!(cholesky_solve_envelope(&mut a, &mut x, &Envelope::new(first), 1e-14));
         let cond = a0.clone().symmetric_eigenvalues().amax() / ridge;
         let d = (&x - &reference).amax();
         prop_assert!(d <= 1e-13 * cond * (1.0 + reference.amax()), "n {n}: off by {d}, cond {cond:e}");
