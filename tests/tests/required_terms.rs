@@ -9,8 +9,8 @@
 
 use kinetik::nalgebra::{DMatrixViewMut, Point3};
 use kinetik::{
-    EvalContext, Goal, Problem, Regularization, RestartOptions, Slack, SolveReport, Solver, SolverConfig, SolverKind,
-    Term, rigs,
+    Abandon, Attempt, EvalContext, Goal, Problem, Regularization, RestartOptions, Slack, SolveReport, Solver,
+    SolverConfig, SolverKind, Term, Termination, rigs,
 };
 
 const A: f64 = 1.0;
@@ -22,6 +22,8 @@ const MARGIN: f64 = 0.05;
 #[derive(Debug)]
 struct ElbowUp {
     required: bool,
+    /// Its rescue limit (`Term::rescue_limit`), if any.
+    rescue: Option<f64>,
 }
 
 impl Term for ElbowUp {
@@ -39,6 +41,9 @@ impl Term for ElbowUp {
     }
     fn slack(&self, ctx: &EvalContext<'_>) -> Option<Slack> {
         self.required.then_some(Slack { value: ctx.q[1], at: 7 })
+    }
+    fn rescue_limit(&self) -> Option<f64> {
+        self.rescue
     }
     fn evaluate(&self, ctx: &EvalContext<'_>, r: &mut [f64], j: Option<&mut DMatrixViewMut<'_, f64>>) {
         let c = ctx.q[1] - MARGIN;
@@ -63,7 +68,7 @@ fn problem(required: bool, pull_down: bool) -> Problem {
     let tip = rig.link_id(rigs::TIP).unwrap();
     let mut p = Problem::new(rig);
     p.add_goal(Goal::position(tip, Point3::new(TARGET.0, TARGET.1, 0.0))).unwrap();
-    p.add_term(ElbowUp { required }).unwrap();
+    p.add_term(ElbowUp { required, rescue: None }).unwrap();
     if pull_down {
         // Strong enough that the whole problem's minimum misses the goal: the goal-priority
         // stage then runs, and must keep the required term.
@@ -148,4 +153,46 @@ fn a_violated_slack_is_reported() {
     assert!(v.brief().starts_with("goals met but constraints violated"), "{}", v.brief());
     v.constraint = Some(kinetik::ConstraintSlack { value: f64::NAN, ..c });
     assert!(!v.succeeded(1.0, 1.0), "NaN slack is violated");
+}
+
+/// The rescue limit (`Term::rescue_limit`): an attempt whose first stage meets the goals with
+/// the slack below the limit is given up for a restart while restarts remain, and only then:
+/// the last attempt (or a solve without restarts) still runs the whole problem from there, and a
+/// slack above the limit is always rescued. Started on the elbow-down solution (slack φ < 0).
+#[test]
+fn an_attempt_beyond_rescue_is_given_up_only_while_restarts_remain() {
+    let [up, down] = elbow_solutions();
+    assert!(down[1] < -0.5, "the elbow-down φ {} is well below the limits used", down[1]);
+    let make = |rescue: Option<f64>| {
+        let rig = rigs::two_limb(A, B).unwrap();
+        let tip = rig.link_id(rigs::TIP).unwrap();
+        let mut p = Problem::new(rig);
+        p.add_goal(Goal::position(tip, Point3::new(TARGET.0, TARGET.1, 0.0))).unwrap();
+        p.add_term(ElbowUp { required: true, rescue }).unwrap();
+        p
+    };
+    let with_restarts_left = Attempt { abandon: Some(Abandon { rule: None, floor: 0.0 }), ..Attempt::single() };
+    let near = |q: &[f64], want: &[f64; 2]| (q[0] - want[0]).abs() < 1e-3 && (q[1] - want[1]).abs() < 1e-3;
+    for kind in [SolverKind::Lm, SolverKind::GaussNewton] {
+        let mut s = kind.build(&SolverConfig { restarts: RestartOptions::off(), ..Default::default() }).unwrap();
+        let mut r = SolveReport::default();
+        // Beyond rescue, restarts left: given up where the goals were met.
+        let p = make(Some(-0.2));
+        s.solve_attempt(&p, &down, &mut r, &with_restarts_left).unwrap();
+        assert_eq!(r.termination, Termination::Abandoned, "{kind:?}: {}", r.brief());
+        assert!(near(&r.q, &down), "{kind:?} stays at {:?}", r.q);
+        // The same without restarts left: rescued to the elbow-up solution.
+        s.solve_attempt(&p, &down, &mut r, &Attempt::single()).unwrap();
+        assert!(r.termination != Termination::Abandoned && near(&r.q, &up), "{kind:?}: {}, {:?}", r.brief(), r.q);
+        // A limit below the slack: rescued with restarts left too.
+        let p = make(Some(-2.0));
+        s.solve_attempt(&p, &down, &mut r, &with_restarts_left).unwrap();
+        assert!(r.termination != Termination::Abandoned && near(&r.q, &up), "{kind:?}: {}, {:?}", r.brief(), r.q);
+        // And a solver with restarts: the attempt is given up, another start succeeds.
+        let mut s = kind.build(&SolverConfig::default()).unwrap();
+        let p = make(Some(-0.2));
+        s.solve_into(&p, &down, &mut r).unwrap();
+        let tol = RestartOptions::default();
+        assert!(r.succeeded(tol.position_tolerance, tol.rotation_tolerance) && r.q[1] > 0.0, "{kind:?}: {}", r.brief());
+    }
 }

@@ -16,6 +16,14 @@ pub const DEFAULT_MARGIN: f64 = 0.005;
 /// a 10 cm goal error; solutions sit within a few µm of the margin when a goal pulls inwards.
 pub const DEFAULT_MU: f64 = 1e-4;
 
+/// How deep an overlap (m) at the goals' solution is beyond rescue: an attempt whose first
+/// stage meets the goals with kinetik's geometry more than this far into itself or an obstacle
+/// is given up for a restart while restarts remain ([`Term::rescue_limit`]). Measured on the
+/// test arm: the whole-problem stage moved none of 1878 such attempts in the shelf out of
+/// collision at any depth, and on free targets 3 of 205 deeper than 2 cm (docs/collision.md,
+/// "Solving").
+pub const RESCUE_DEPTH: f64 = 0.02;
+
 /// Residual rows at most: the most violated pairs (those within the margin, closest first).
 pub const MAX_ROWS: usize = 16;
 
@@ -90,6 +98,10 @@ impl Term for ClearanceTerm {
 
     fn slack(&self, ctx: &EvalContext<'_>) -> Option<Slack> {
         self.model.clearance(ctx.kinematics).map(|(value, at)| Slack { value, at })
+    }
+
+    fn rescue_limit(&self) -> Option<f64> {
+        Some(-RESCUE_DEPTH)
     }
 
     fn constraints_hold(&self, ctx: &EvalContext<'_>) -> bool {

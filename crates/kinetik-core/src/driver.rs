@@ -215,6 +215,10 @@ pub fn drive<M: Method + ?Sized>(
     // another branch (docs/collision.md, "Solving").
     let mut done = 0;
     let mut initial = None;
+    // Set when the first stage met the goals so deep inside a constraint that the whole
+    // problem would not move it out (the term's rescue limit): with restarts left, another
+    // start is cheaper.
+    let mut hopeless = false;
     if !goals_met && problem.has_required_terms() && method.honours_goals_only() {
         report.q.clear();
         report.q.extend_from_slice(method.q());
@@ -238,9 +242,11 @@ pub fn drive<M: Method + ?Sized>(
             }
         }
         counted.mask = Mask::All;
+        let k = &method.workspace().kinematics;
+        hopeless = attempt.abandon.is_some() && stop.goals_within(problem, k) && problem.beyond_rescue(method.q(), k);
     }
     let goals_met = stop.goals_met(problem, method.q(), &method.workspace().kinematics);
-    let f0 = method.start_cost(&mut counted, !goals_met);
+    let f0 = method.start_cost(&mut counted, !goals_met && !hopeless);
     report.initial_cost = initial.unwrap_or(f0);
     let (mut termination, mut iterations, mut f) = if !f0.is_finite() {
         (Termination::NumericalFailure, done, f0)
@@ -248,6 +254,8 @@ pub fn drive<M: Method + ?Sized>(
         (Termination::CostTolerance, done, f0)
     } else if goals_met {
         (Termination::GoalTolerance, done, f0)
+    } else if hopeless {
+        (Termination::Abandoned, done, f0)
     } else if done >= options.max_iterations {
         (Termination::MaxIterations, done, f0)
     } else {
@@ -261,6 +269,7 @@ pub fn drive<M: Method + ?Sized>(
     // goals alone, so that a secondary term never costs a reachable goal its tolerance; the
     // secondary terms have still chosen where on the goals' solution set the solve lands.
     let goal_stage = options.goal_tolerance.is_some()
+        && !hopeless
         && method.honours_goals_only()
         && problem.goal_count() < problem.block_count()
         && iterations < options.max_iterations

@@ -621,6 +621,16 @@ impl Problem {
         best
     }
 
+    /// Whether some required term's slack at `q` (frames `k`) is below its
+    /// [rescue limit](Term::rescue_limit) (or NaN); `false` if none has a limit.
+    pub fn beyond_rescue(&self, q: &[f64], k: &Kinematics) -> bool {
+        let ctx = EvalContext { rig: &self.rig, q, kinematics: k };
+        self.required.iter().any(|&b| {
+            let t = self.block_term(&self.blocks[b]);
+            t.rescue_limit().is_some_and(|limit| t.slack(&ctx).is_some_and(|s| s.value.is_nan() || s.value < limit))
+        })
+    }
+
     /// Whether every required term's constraints hold (slack ≥ 0) at `q` with frames `k`;
     /// `true` without required terms.
     pub fn constraints_hold(&self, q: &[f64], k: &Kinematics) -> bool {

@@ -99,6 +99,14 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
         let _ = ctx;
         None
     }
+    /// For a [required](Self::required) term: the slack below which a point that meets the goals
+    /// is beyond rescue, so an attempt that reaches the goals that deep in violation is given up
+    /// for a restart (while restarts remain) instead of running the whole problem from there
+    /// (docs/collision.md, "Solving"). Default `None`: always run it.
+    fn rescue_limit(&self) -> Option<f64> {
+        None
+    }
+
     /// Whether the constraints hold at the point of `ctx`: [`slack`](Self::slack) ≥ 0 (or
     /// none). The driver's goal test calls it at every iteration that meets the goals; a term
     /// can answer it more cheaply than it finds the smallest slack (any violated constraint
