@@ -216,19 +216,9 @@ pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, envel
     for j in 0..n {
         let fj = first[j];
         let (done, rest) = h.split_at_mut(j * n);
-        let col_j = &mut rest[..n];
-        let mut s = 0.0;
-        for k in fj..j {
-            let w = col_j[k];
-            let u = w * done[k + k * n]; // 1/D[k]
-            s += u * w;
-            col_j[k] = u;
-        }
-        let d = col_j[j] - s;
-        if d.is_nan() || d <= floor || d <= 0.0 {
+        if !pivot(done, &mut rest[..n], fj, j, n, floor) {
             return false;
         }
-        col_j[j] = 1.0 / d;
         // W[j][i] for the columns whose envelope reaches row j; the others' stay 0.
         for &i in &envelope.reach[envelope.start[j]..envelope.start[j + 1]] {
             let lo = first[i].max(fj);
@@ -237,6 +227,26 @@ pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, envel
         }
     }
     solve_factored(h, x, n);
+    true
+}
+
+/// Step j of the column LDLᵀ: scales column j's entries `W[k][j]` (rows `from..j`; those above
+/// are zero) to `U[k][j]` with the `1/D[k]` on `done`'s diagonal, and stores `1/D[j]`. `false`
+/// if the pivot `D[j]` is not above `floor` (or NaN).
+#[inline(always)]
+fn pivot(done: &[f64], col_j: &mut [f64], from: usize, j: usize, n: usize, floor: f64) -> bool {
+    let mut s = 0.0;
+    for k in from..j {
+        let w = col_j[k];
+        let u = w * done[k + k * n]; // 1/D[k]
+        s += u * w;
+        col_j[k] = u;
+    }
+    let d = col_j[j] - s;
+    if d.is_nan() || d <= floor || d <= 0.0 {
+        return false;
+    }
+    col_j[j] = 1.0 / d;
     true
 }
 
@@ -282,19 +292,9 @@ fn ldl_large(h: &mut [f64], x: &mut [f64], n: usize, rel_tol: f64) -> bool {
     let floor = rel_tol * max_diag;
     for j in 0..n {
         let (done, rest) = h.split_at_mut(j * n);
-        let col_j = &mut rest[..n];
-        let mut s = 0.0;
-        for k in 0..j {
-            let w = col_j[k];
-            let u = w * done[k + k * n]; // 1/D[k]
-            s += u * w;
-            col_j[k] = u;
-        }
-        let d = col_j[j] - s;
-        if d.is_nan() || d <= floor || d <= 0.0 {
+        if !pivot(done, &mut rest[..n], 0, j, n, floor) {
             return false;
         }
-        col_j[j] = 1.0 / d;
         for i in j + 1..n {
             let (cj, ci) = rest.split_at_mut((i - j) * n);
             ci[j] -= dot(&cj[..j], &ci[..j]);
