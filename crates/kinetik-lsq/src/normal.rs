@@ -544,6 +544,11 @@ fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructu
             for (i, x) in row[..n].iter_mut().enumerate() {
                 *x = js[r + i * m];
             }
+            // A zero row adds nothing (exactly): most of a clearance term's rows, which are
+            // zero for the pairs clear of the margin.
+            if row[..n].iter().all(|&x| x == 0.0) {
+                continue;
+            }
             for k in 0..n {
                 for i in 0..=k {
                     a[i + k * n] += row[i] * row[k];
