@@ -5,8 +5,6 @@ mod common;
 
 use common::assert_mentions;
 
-use std::path::PathBuf;
-
 use kinetik_core::JointKind;
 use kinetik_core::nalgebra::{UnitQuaternion, Vector3};
 use kinetik_urdf::{LoadOptions, Urdf, UrdfError, load_file, parse_str};
@@ -29,7 +27,7 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 }
 
 /// Writes `xml` to a fresh file under the temp dir and loads it, so messages name a file.
-fn load(name: &str, xml: &str, options: &LoadOptions) -> (PathBuf, Result<Urdf, UrdfError>) {
+fn load(name: &str, xml: &str, options: &LoadOptions) -> (common::TempFile, Result<Urdf, UrdfError>) {
     let path = common::temp_file("tests", name, xml);
     let r = load_file(&path, options);
     (path, r)

@@ -7,7 +7,6 @@ mod common;
 use common::assert_mentions;
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use kinetik_core::nalgebra::{UnitQuaternion, Vector3};
 use kinetik_core::{JointKind, LENGTH_LIMIT, MAX_DOF, kinematics};
@@ -29,7 +28,7 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 }
 
 /// Writes `xml` to a fresh file and loads it, so that messages name a file.
-fn load(name: &str, xml: &str) -> (PathBuf, Result<Urdf, UrdfError>) {
+fn load(name: &str, xml: &str) -> (common::TempFile, Result<Urdf, UrdfError>) {
     let path = common::temp_file("issue12", name, xml);
     let r = load_file(&path, &LoadOptions::default());
     (path, r)

@@ -5,8 +5,6 @@ mod common;
 
 use common::assert_mentions;
 
-use std::path::PathBuf;
-
 use kinetik_urdf::{LoadOptions, Urdf, UrdfError, load_srdf, parse_srdf, parse_str};
 
 fn urdf() -> Urdf {
@@ -22,7 +20,7 @@ fn urdf() -> Urdf {
 }
 
 /// Writes `xml` to a fresh file under the temp dir and reads it as an SRDF for [`urdf`].
-fn load(name: &str, xml: &str) -> (PathBuf, Result<Vec<(String, String)>, UrdfError>) {
+fn load(name: &str, xml: &str) -> (common::TempFile, Result<Vec<(String, String)>, UrdfError>) {
     let path = common::temp_file("srdf", name, xml);
     let r = load_srdf(&path, &urdf());
     (path, r)
@@ -103,9 +101,8 @@ fn unreadable_files_name_the_path() {
     assert!(matches!(e, UrdfError::SrdfIo { .. }), "{e:?}");
     assert_mentions(&e, &["SRDF", &path.display().to_string()]);
     // Not UTF-8: the line of the first bad byte.
-    let dir = std::env::temp_dir().join(format!("kinetik-urdf-srdf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let bin = dir.join("latin1.srdf");
+    let dir = tempfile::Builder::new().prefix("kinetik-urdf-srdf-").tempdir().unwrap();
+    let bin = dir.path().join("latin1.srdf");
     std::fs::write(&bin, b"<robot>\n<!-- caf\xe9 -->\n</robot>").unwrap();
     let e = load_srdf(&bin, &urdf()).unwrap_err();
     assert!(matches!(&e, UrdfError::Xml { at, .. } if at.line == Some(2)), "{e:?}");

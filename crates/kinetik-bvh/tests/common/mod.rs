@@ -10,13 +10,33 @@ pub fn data(name: &str) -> PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
 }
 
-/// Writes `text` to a fresh file in the temp dir and returns its path.
-pub fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("kinetik-bvh-tests-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+/// A file written for one test, removed with its folder when the value is dropped (the folders
+/// of earlier versions stayed in the temp dir for good). Derefs to its path.
+pub struct TempFile {
+    _dir: tempfile::TempDir,
+    path: std::path::PathBuf,
+}
+
+impl std::ops::Deref for TempFile {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+impl AsRef<std::path::Path> for TempFile {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+/// Writes `text` to `name` in a fresh folder under the temp dir; the folder goes when the result
+/// is dropped.
+pub fn temp_file(name: &str, text: &str) -> TempFile {
+    let dir = tempfile::Builder::new().prefix("kinetik-bvh-tests-").tempdir().unwrap();
+    let path = dir.path().join(name);
     std::fs::write(&path, text).unwrap();
-    path
+    TempFile { _dir: dir, path }
 }
 
 /// A joint of a test skeleton (the tests' own description, independent of the crate's).

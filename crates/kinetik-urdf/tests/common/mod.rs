@@ -4,14 +4,33 @@
 use kinetik_core::nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use kinetik_core::{Rig, kinematics};
 
-/// Writes `text` to `name` in this test process's own folder `kinetik-urdf-{tag}-PID` under the
-/// temp dir, and returns the path (for loaders' file-and-line messages).
-pub fn temp_file(tag: &str, name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("kinetik-urdf-{tag}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+/// A file written for one test, removed with its folder when the value is dropped (the folders
+/// of earlier versions stayed in the temp dir for good). Derefs to its path.
+pub struct TempFile {
+    _dir: tempfile::TempDir,
+    path: std::path::PathBuf,
+}
+
+impl std::ops::Deref for TempFile {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+impl AsRef<std::path::Path> for TempFile {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+/// Writes `text` to `name` in a fresh folder `kinetik-urdf-{tag}-…` under the temp dir (for
+/// loaders' file-and-line messages); the folder goes when the result is dropped.
+pub fn temp_file(tag: &str, name: &str, text: &str) -> TempFile {
+    let dir = tempfile::Builder::new().prefix(&format!("kinetik-urdf-{tag}-")).tempdir().unwrap();
+    let path = dir.path().join(name);
     std::fs::write(&path, text).unwrap();
-    path
+    TempFile { _dir: dir, path }
 }
 
 /// Asserts that `e`'s message contains every one of `parts`.
