@@ -111,8 +111,14 @@ proptest! {
         } else if theirs < -1e-5 {
             prop_assert!(ours.distance < 0.0, "overlap: ours {} parry {}", ours.distance, theirs);
             match o.shape {
+                // Ours is minus the depth of the core's deepest point, which the true depth
+                // bounds (sdf is 1-Lipschitz), so it lies above parry's EPA depth up to EPA's own
+                // error. That error grows with the depth: 2.3e-5 and 6.3e-5 (two shrinks of one
+                // case) at a depth of 0.217 on a cylinder (the regression seed 2ac86f…), where
+                // ours equals a 2-million-point sampling of the core to 3e-17. Hence the
+                // relative allowance, 1e-3 of the depth.
                 ObstacleShape::Box { .. } | ObstacleShape::Cylinder { .. } => {
-                    prop_assert!(ours.distance >= theirs - 1e-5, "ours {} below parry's depth {}", ours.distance, theirs)
+                    prop_assert!(ours.distance >= theirs - 1e-5 - 1e-3 * theirs.abs(), "ours {} below parry's depth {}", ours.distance, theirs)
                 }
                 _ => prop_assert!((ours.distance - theirs).abs() < 1e-5, "overlap: ours {} parry {} {:?}", ours.distance, theirs, o),
             }
@@ -132,15 +138,15 @@ proptest! {
         let ((pa, xa), (pb, xb)) = (parry_capsule(&a), parry_capsule(&b));
         let d = query::distance(&xa, pa.as_ref(), &xb, pb.as_ref()).unwrap();
         let id = Isometry3::identity();
-        let theirs = if d > 0.0 {
-            d
-        } else {
-            // Overlap: the cores' distance (parry) minus the radii, as parry_signed explains.
-            let (sa, sb) = (ps::Segment::new(a.a, a.b), ps::Segment::new(b.a, b.b));
-            query::distance(&id, &sa, &id, &sb).unwrap() - a.radius - b.radius
-        };
-        if theirs.abs() > 1e-5 {
-            prop_assert!((ours.distance - theirs).abs() < 1e-5, "ours {} parry {} for {:?} {:?}", ours.distance, theirs, a, b);
+        // The cores' distance by parry's closed-form segment-segment query, minus the radii
+        // (as parry_signed explains): exact, so the comparison is tight, overlapping or not.
+        let (sa, sb) = (ps::Segment::new(a.a, a.b), ps::Segment::new(b.a, b.b));
+        let core = query::distance(&id, &sa, &id, &sb).unwrap() - a.radius - b.radius;
+        prop_assert!((ours.distance - core).abs() < 1e-9, "ours {} parry's cores {} for {:?} {:?}", ours.distance, core, a, b);
+        if d > 1e-5 {
+            // parry's GJK on the capsules themselves stops within about 1e-5 (seen: 1.07e-5 at
+            // 0.17 apart), as in the obstacle test above.
+            prop_assert!((ours.distance - d).abs() < 5e-5, "ours {} parry {} for {:?} {:?}", ours.distance, d, a, b);
         }
         // The witnesses realise the core distance.
         prop_assert!(((ours.point_b - ours.point_a).norm() - a.radius - b.radius - ours.distance).abs() < 1e-12);
