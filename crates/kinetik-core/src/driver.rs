@@ -186,6 +186,10 @@ pub trait Method {
     }
 }
 
+/// The most iteration records a report makes room for before an attempt (a larger
+/// `max_iterations` grows the history as it goes).
+const HISTORY_ROOM: usize = 1000;
+
 /// Runs `method` on `problem` from `q0` as one attempt, writing `report`: the solve every
 /// [`Method`] implements [`Solver`](crate::Solver) with.
 pub fn drive<M: Method + ?Sized>(
@@ -203,6 +207,12 @@ pub fn drive<M: Method + ?Sized>(
     report.reset(method.name());
     restart_at(method, q0, problem);
     let options = method.options().clone(); // no heap data: no allocation
+    if options.record_history {
+        // An attempt records at most `max_iterations`: room for them up front (up to
+        // `HISTORY_ROOM`), so a warm solve whose attempts run longer than any before (reports
+        // are swapped between attempts) still allocates nothing.
+        report.history.reserve(options.max_iterations.min(HISTORY_ROOM));
+    }
     let stop = StopRule::new(&options, attempt.started);
     // The goal test reads frames only, so it comes first: a start that already meets the goals
     // (a tracker's next frame) needs no Jacobian.

@@ -263,6 +263,8 @@ pub struct Restarting<S> {
     q_start: Vec<f64>,
     q_base: Vec<f64>,
     tops: Candidates,
+    /// Which parameters a limb-wise restart keeps (see `keep_met_limbs`).
+    keep: Vec<bool>,
 }
 
 impl<S: Solver> Restarting<S> {
@@ -276,6 +278,7 @@ impl<S: Solver> Restarting<S> {
             q_start: Vec::new(),
             q_base: Vec::new(),
             tops: Candidates::default(),
+            keep: Vec::new(),
         }
     }
 }
@@ -311,6 +314,9 @@ impl<S: Solver> Solver for Restarting<S> {
         problem.bounds().project(q_base);
         q_start.clear();
         q_start.resize(problem.dof(), 0.0);
+        // Sized here, not at its first use, so a warm solve never grows it.
+        self.keep.clear();
+        self.keep.resize(problem.dof(), false);
         let out_of_time = || self.time_budget.is_some_and(|b| started.elapsed() >= b);
         // The last restarts are kept to let the best abandoned attempts converge, should no
         // attempt meet the tolerances (an unreachable target's closest reach lies in the best
@@ -318,12 +324,19 @@ impl<S: Solver> Solver for Restarting<S> {
         let polish = (restarts.max_restarts / 5).clamp(1, POLISH);
         let explore = restarts.max_restarts - polish;
         let tops = &mut self.tops;
-        tops.clear_candidates();
+        tops.clear_candidates(problem.dof());
         tops.offer(report);
         let mut used = 0;
+        let keep = &mut self.keep;
         while used < explore && !restarts.is_success(report) && !out_of_time() {
             used += 1;
             restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            // Two restarts in three are limb-wise: the best attempt's parameters that only the
+            // goals it met depend on are kept, the rest start afresh (a humanoid whose one foot
+            // missed keeps its hands and other foot); the third is a fresh start throughout.
+            if used % 3 != 0 {
+                keep_met_limbs(problem, restarts, report, keep, q_start);
+            }
             self.inner.solve_attempt(problem, q_start, scratch, &attempt(true, true))?;
             iters += scratch.iterations;
             res_evals += scratch.residual_evaluations;
@@ -374,6 +387,58 @@ impl<S: Solver> Solver for Restarting<S> {
     }
 }
 
+/// Limb-wise restart: where every goal's rows have known columns (`RowStructure::column_blocks`)
+/// and `best` met some goals but not all, copies into `q` the parameters of `best` that only met
+/// goals depend on (a parameter an unmet goal depends on is left as sampled). Returns whether it
+/// kept any. `keep` is scratch (no allocation once it has the capacity).
+fn keep_met_limbs(
+    problem: &Problem,
+    restarts: &RestartOptions,
+    best: &SolveReport,
+    keep: &mut Vec<bool>,
+    q: &mut [f64],
+) -> bool {
+    let n = problem.dof();
+    let Some(blocks) = problem.structure().column_blocks() else { return false };
+    if blocks.len() < 2
+        || blocks.len() != problem.goal_count()
+        || best.goal_errors.len() != blocks.len()
+        || best.q.len() != n
+    {
+        return false;
+    }
+    let met =
+        |e: &crate::GoalError| e.position <= restarts.position_tolerance && e.rotation <= restarts.rotation_tolerance;
+    let met_count = best.goal_errors.iter().filter(|e| met(e)).count();
+    if met_count == 0 || met_count == blocks.len() {
+        return false;
+    }
+    keep.clear();
+    keep.resize(n, false);
+    for (b, e) in blocks.iter().zip(&best.goal_errors) {
+        if met(e) {
+            for &c in &b.columns {
+                keep[c] = true;
+            }
+        }
+    }
+    for (b, e) in blocks.iter().zip(&best.goal_errors) {
+        if !met(e) {
+            for &c in &b.columns {
+                keep[c] = false;
+            }
+        }
+    }
+    let mut kept = false;
+    for ((x, &k), &b) in q.iter_mut().zip(keep.iter()).zip(&best.q) {
+        if k {
+            *x = b;
+            kept = true;
+        }
+    }
+    kept
+}
+
 /// How many of the best abandoned attempts are let converge at most (docs/benchmarks.md,
 /// "Robust defaults", has the measurement that chose it).
 const POLISH: usize = 10;
@@ -387,8 +452,18 @@ struct Candidates {
 }
 
 impl Candidates {
-    fn clear_candidates(&mut self) {
+    /// Empties the list, with every slot able to hold an n-vector: the slots are filled in
+    /// whatever order a solve's attempts give, so each is sized up front, once, rather than at
+    /// its first use (which a warm solve could be).
+    fn clear_candidates(&mut self, n: usize) {
         self.len = 0;
+        if self.qs.len() < POLISH {
+            self.qs.resize_with(POLISH, Vec::new);
+            self.costs.resize(POLISH, f64::INFINITY);
+        }
+        for q in &mut self.qs {
+            q.reserve(n.saturating_sub(q.len()));
+        }
     }
 
     fn len(&self) -> usize {
@@ -403,10 +478,6 @@ impl Candidates {
     fn offer(&mut self, r: &SolveReport) {
         if r.termination != Termination::Abandoned || !r.final_cost.is_finite() {
             return;
-        }
-        if self.qs.len() < POLISH {
-            self.qs.resize_with(POLISH, Vec::new);
-            self.costs.resize(POLISH, f64::INFINITY);
         }
         let at = self.costs[..self.len].iter().position(|&c| r.final_cost < c).unwrap_or(self.len);
         if at >= POLISH {
@@ -430,5 +501,84 @@ fn better(restarts: &RestartOptions, candidate: &SolveReport, best: &SolveReport
         (true, false) => true,
         (false, true) => false,
         _ => candidate.final_cost < best.final_cost,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Goal, GoalError, JointKind, JointSpec, RigBuilder};
+
+    /// A trunk joint and two arms of two joints each off it: goal 0 on the left tip (trunk and
+    /// left arm), goal 1 on the right tip (trunk and right arm).
+    fn two_arms() -> Problem {
+        let z = || JointKind::revolute(nalgebra::Vector3::z());
+        let rig = RigBuilder::new("base")
+            .joint(JointSpec::new("trunk", "base", "torso", z()).at(0.0, 0.0, 0.5))
+            .joint(JointSpec::new("l1", "torso", "l_upper", z()).at(0.0, 0.2, 0.0))
+            .joint(JointSpec::new("l2", "l_upper", "l_tip", z()).at(0.3, 0.0, 0.0))
+            .joint(JointSpec::new("r1", "torso", "r_upper", z()).at(0.0, -0.2, 0.0))
+            .joint(JointSpec::new("r2", "r_upper", "r_tip", z()).at(0.3, 0.0, 0.0))
+            .build()
+            .unwrap();
+        let mut p = Problem::new(rig.clone());
+        for tip in ["l_tip", "r_tip"] {
+            p.add_goal(Goal::position(rig.link_id(tip).unwrap(), Default::default())).unwrap();
+        }
+        p
+    }
+
+    fn best(errors: [f64; 2]) -> SolveReport {
+        SolveReport {
+            q: vec![10.0, 11.0, 12.0, 13.0, 14.0],
+            goal_errors: errors.iter().map(|&e| GoalError { position: e, rotation: 0.0 }).collect(),
+            ..Default::default()
+        }
+    }
+
+    /// The kept parameters are those only met goals move (from the rig's structure: the left
+    /// arm when the left goal is met), never a parameter an unmet goal moves (the trunk), and
+    /// nothing when no goal or every goal is met, or when a term's columns are unknown.
+    #[test]
+    fn a_limb_wise_restart_keeps_exactly_the_met_goals_own_parameters() {
+        let p = two_arms();
+        let opts = RestartOptions::default();
+        let mut keep = Vec::new();
+        let sampled = [0.0; 5];
+        let mut q = sampled;
+        assert!(keep_met_limbs(&p, &opts, &best([0.0, 1.0]), &mut keep, &mut q));
+        assert_eq!(q, [0.0, 11.0, 12.0, 0.0, 0.0], "left arm kept, trunk and right arm resampled");
+        let mut q = sampled;
+        assert!(keep_met_limbs(&p, &opts, &best([1.0, 0.0]), &mut keep, &mut q));
+        assert_eq!(q, [0.0, 0.0, 0.0, 13.0, 14.0]);
+        for errors in [[1.0, 1.0], [0.0, 0.0]] {
+            let mut q = sampled;
+            assert!(!keep_met_limbs(&p, &opts, &best(errors), &mut keep, &mut q));
+            assert_eq!(q, sampled);
+        }
+        // A term of unknown columns (a one-sided penalty on a link's height would be one; here
+        // a user term that declares nothing): no limb-wise restart.
+        #[derive(Debug)]
+        struct Opaque;
+        impl crate::Term for Opaque {
+            fn label(&self) -> &str {
+                "opaque"
+            }
+            fn dim(&self) -> usize {
+                1
+            }
+            fn evaluate(
+                &self,
+                _: &crate::EvalContext<'_>,
+                r: &mut [f64],
+                _: Option<&mut nalgebra::DMatrixViewMut<'_, f64>>,
+            ) {
+                r[0] = 0.0;
+            }
+        }
+        let mut p = two_arms();
+        p.add_term(Opaque).unwrap();
+        let mut q = sampled;
+        assert!(!keep_met_limbs(&p, &opts, &best([0.0, 1.0]), &mut keep, &mut q));
     }
 }

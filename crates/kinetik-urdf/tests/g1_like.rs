@@ -237,11 +237,13 @@ fn reference_goals(rows: &[Row], rig: &Rig, q: &[f64]) -> Vec<Isometry3<f64>> {
 /// lower limit; forearms forward, elbows bent 90°). Targets are the reference FK of seeded
 /// configurations within the limits; success is checked by the reference FK, and a report that
 /// says "met" when the reference disagrees fails the test. Measured with the defaults on
-/// 2026-12-17: 262 of these 300 (87.3 %), 1739 of 2000 with the same seed (87.0 %), no false
-/// success; the misses looked at had used all 50 restarts and ended in local minima 0.8 mm to
-/// 0.19 m off. The floor, 258 (86 %), is 1.3 points below. Far below the NAO's 99 %: these
-/// targets span the G1's full joint ranges (hips and shoulders over 5-6 rad) and each leg is an
-/// exactly determined 6-DOF pose chain whose ankle roll has only ±0.26 rad.
+/// 2026-12-17: 262 of these 300 (87.3 %) and 1739 of 2000 with the same seed (87.0 %) with
+/// whole-body restarts, where most misses were one foot or the two hands in a local minimum
+/// (0.8 mm to 0.19 m off) after all 50 restarts; with limb-wise restarts (two in three keep the
+/// limbs the best attempt met) 290 of 300 (96.7 %) and 1958 of 2000 (97.9 %), no false success.
+/// The floor, 286 (95.3 %), is 1.3 points below. These targets span the G1's full joint ranges
+/// (hips and shoulders over 5-6 rad) and each leg is an exactly determined 6-DOF pose chain
+/// whose ankle roll has only ±0.26 rad.
 #[test]
 fn defaults_solve_the_g1_like_urdf_cold_from_the_zero_pose() {
     let rows = table();
@@ -269,4 +271,4 @@ fn defaults_solve_the_g1_like_urdf_cold_from_the_zero_pose() {
 }
 
 const TRIALS: usize = 300;
-const FLOOR: usize = 258;
+const FLOOR: usize = 286;
