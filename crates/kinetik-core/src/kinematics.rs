@@ -22,8 +22,6 @@ pub struct Kinematics {
     frames: Vec<Isometry3<f64>>,
     /// The joints [`update`](Self::update) computes, in topological order.
     plan: Vec<u32>,
-    /// Whether `plan` is every joint (every frame is computed).
-    complete: bool,
 }
 
 impl Kinematics {
@@ -32,7 +30,6 @@ impl Kinematics {
         Kinematics {
             frames: vec![Isometry3::identity(); rig.link_count()],
             plan: (0..rig.joints().len() as u32).collect(),
-            complete: true,
         }
     }
 
@@ -40,15 +37,14 @@ impl Kinematics {
     /// joints above them, which their Jacobians read): the other frames keep stale values. For
     /// evaluations that read only those links (a problem's goals and terms).
     pub fn for_links(rig: &Rig, links: impl IntoIterator<Item = LinkId>) -> Self {
-        let plan = rig.joints_for(links);
-        let complete = plan.len() == rig.joints().len();
-        Kinematics { frames: vec![Isometry3::identity(); rig.link_count()], plan, complete }
+        Kinematics { frames: vec![Isometry3::identity(); rig.link_count()], plan: rig.joints_for(links) }
     }
 
     /// Whether every frame is computed by an update ([`new`](Self::new)), not only some
     /// ([`for_links`](Self::for_links)).
     pub fn is_complete(&self) -> bool {
-        self.complete
+        // Joint i moves link i + 1: a plan of every joint has one entry fewer than the frames.
+        self.plan.len() + 1 == self.frames.len()
     }
 
     /// The joints an update computes, in topological order.

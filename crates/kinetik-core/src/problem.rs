@@ -393,8 +393,8 @@ impl Problem {
 
     /// Adds a goal. Errors: unknown link, non-finite target, negative weights.
     pub fn add_goal(&mut self, goal: Goal) -> Result<GoalId> {
-        self.rig.check_link(goal.link())?;
-        // A goal's rows depend on the parameters that move its link, and on no other.
+        // A goal's rows depend on the parameters that move its link, and on no other (none
+        // for an unknown link, which push_rows then refuses).
         let columns = (0..self.dof()).filter(|&d| self.rig.dof_moves_link(d, goal.link())).collect();
         self.push_rows(&goal, Some(columns))?;
         self.goal_blocks.push(self.blocks.len());
