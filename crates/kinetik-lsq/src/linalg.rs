@@ -188,6 +188,26 @@ impl Envelope {
         Envelope { first, start, reach }
     }
 
+    /// The envelope of `Σ_b J_bᵀ J_b` (plus anything diagonal) for row blocks with the given
+    /// columns over n parameters: column j reaches up to the smallest column sharing a block
+    /// with it.
+    pub fn from_blocks(n: usize, blocks: &[kinetik_core::ColumnBlock]) -> Self {
+        let mut first: Vec<usize> = (0..n).collect();
+        for b in blocks {
+            if let Some(&lo) = b.columns.first() {
+                for &c in &b.columns {
+                    first[c] = first[c].min(lo);
+                }
+            }
+        }
+        Envelope::new(first)
+    }
+
+    /// Entries of the upper triangle inside the envelope.
+    pub fn size(&self) -> usize {
+        self.first.iter().enumerate().map(|(j, f)| j - f + 1).sum()
+    }
+
     /// Number of columns (0: no envelope, dense).
     pub fn len(&self) -> usize {
         self.first.len()

@@ -45,11 +45,9 @@ pub struct NormalEquations {
     pub(crate) kw: DMatrix<f64>,
     pub(crate) yw: DVector<f64>,
     pub(crate) zw: Vec<f64>,
-    /// For more than 8 parameters whose dense row blocks all know their columns (goals): the
-    /// blocks, and the envelope of `A`, `first[j]` = the first row that can be nonzero in column
-    /// j (the factorisation keeps it: docs/design.md, "Sparse normal equations"). Empty
-    /// otherwise (dense).
-    pub(crate) blocks: Vec<kinetik_core::ColumnBlock>,
+    /// For more than 8 parameters whose dense row blocks all know their columns (goals, read
+    /// from the workspace's structure): the envelope of `A` (the factorisation keeps it:
+    /// docs/design.md, "Sparse normal equations"). Empty otherwise (dense).
     pub(crate) envelope: crate::linalg::Envelope,
 }
 
@@ -78,7 +76,6 @@ impl NormalEquations {
             kw: DMatrix::zeros(0, 0),
             yw: DVector::zeros(0),
             zw: Vec::new(),
-            blocks: Vec::new(),
             envelope: Default::default(),
         }
     }
@@ -110,18 +107,9 @@ impl NormalEquations {
         if n <= 8 {
             return ne;
         }
-        let mut first: Vec<usize> = (0..n).collect();
-        for b in blocks {
-            if let Some(&lo) = b.columns.first() {
-                for &c in &b.columns {
-                    first[c] = first[c].min(lo);
-                }
-            }
-        }
-        let envelope: usize = first.iter().enumerate().map(|(j, f)| j - f + 1).sum();
-        if 2 * envelope <= n * (n + 1) / 2 {
-            ne.blocks = blocks.to_vec();
-            ne.envelope = crate::linalg::Envelope::new(first);
+        let envelope = crate::linalg::Envelope::from_blocks(n, blocks);
+        if 2 * envelope.size() <= n * (n + 1) / 2 {
+            ne.envelope = envelope;
         }
         ne
     }
@@ -129,7 +117,7 @@ impl NormalEquations {
     /// Whether `JᵀJ`, `Jᵀr` and the factorisation use the rows' column blocks (see
     /// [`RowStructure::column_blocks`](kinetik_core::RowStructure::column_blocks)).
     pub fn uses_column_blocks(&self) -> bool {
-        !self.blocks.is_empty()
+        !self.envelope.is_empty()
     }
 
     /// Whether the Woodbury form (diagonal blocks present) is the dual form of these buffers.
@@ -171,7 +159,7 @@ impl NormalEquations {
             6 => gradient_by_rows(js, rs, m, 6, structure, g),
             7 => gradient_by_rows(js, rs, m, 7, structure, g),
             8 => gradient_by_rows(js, rs, m, 8, structure, g),
-            _ if !self.blocks.is_empty() => self.gradient_by_blocks(ws),
+            _ if self.uses_column_blocks() => self.gradient_by_blocks(ws),
             _ => self.gradient_by_columns(ws),
         }
     }
@@ -183,7 +171,8 @@ impl NormalEquations {
         let (js, rs) = (j.as_slice(), r.as_slice());
         let g = self.g.as_mut_slice();
         g.fill(0.0);
-        for b in &self.blocks {
+        let blocks = ws.structure().column_blocks().unwrap_or_default();
+        for b in blocks {
             let (s, e) = b.rows;
             for &i in &b.columns {
                 g[i] += dot(&js[i * m + s..i * m + e], &rs[s..e]);
@@ -229,7 +218,7 @@ impl NormalEquations {
             6 => hessian_by_rows(js, m, 6, st, a),
             7 => hessian_by_rows(js, m, 7, st, a),
             8 => hessian_by_rows(js, m, 8, st, a),
-            _ if !self.blocks.is_empty() => self.hessian_by_blocks(ws),
+            _ if self.uses_column_blocks() => self.hessian_by_blocks(ws),
             _ => self.hessian_by_columns(ws),
         }
     }
@@ -242,7 +231,8 @@ impl NormalEquations {
         let js = j.as_slice();
         let a = self.a.as_mut_slice();
         a.fill(0.0);
-        for b in &self.blocks {
+        let blocks = ws.structure().column_blocks().unwrap_or_default();
+        for b in blocks {
             let (s, e) = b.rows;
             for (x, &i) in b.columns.iter().enumerate() {
                 let ci = &js[i * m + s..i * m + e];
@@ -259,7 +249,7 @@ impl NormalEquations {
             }
         }
         // Mirror the blocks' entries only: the rest of A is zero on both sides.
-        for b in &self.blocks {
+        for b in blocks {
             for (x, &i) in b.columns.iter().enumerate() {
                 for &k in &b.columns[x + 1..] {
                     a[k + i * n] = a[i + k * n];

@@ -186,20 +186,11 @@ proptest! {
         prop_assert!(da <= 1e-12 * scale, "JᵀJ off by {da} (n {n}, sparse {sparse})");
         prop_assert!(dg <= 1e-12 * (1.0 + g_ref.amax()), "Jᵀr off by {dg} (n {n}, sparse {sparse})");
         prop_assert_eq!(&ne.a, &ne.a.transpose());
-        // The envelope from the blocks, as the buffers compute it.
-        let mut first: Vec<usize> = (0..n).collect();
-        for b in ws.structure().column_blocks().unwrap() {
-            if let Some(&lo) = b.columns.first() {
-                for &c in &b.columns {
-                    first[c] = first[c].min(lo);
-                }
-            }
-        }
         let a0 = &a_ref + DMatrix::identity(n, n) * ridge;
         let b0 = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
         let reference = a0.clone().cholesky().expect("SPD by construction").solve(&b0);
         let (mut a, mut x) = (a0.clone(), b0.clone());
-        prop_assert!(cholesky_solve_envelope(&mut a, &mut x, &Envelope::new(first), 1e-14));
+        prop_assert!(cholesky_solve_envelope(&mut a, &mut x, &Envelope::from_blocks(n, ws.structure().column_blocks().unwrap()), 1e-14));
         let cond = a0.clone().symmetric_eigenvalues().amax() / ridge;
         let d = (&x - &reference).amax();
         prop_assert!(d <= 1e-13 * cond * (1.0 + reference.amax()), "n {n}: off by {d}, cond {cond:e}");
