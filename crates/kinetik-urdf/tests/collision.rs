@@ -21,7 +21,7 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 }
 
 /// Writes `xml` to a fresh file under the temp dir and loads it, so messages name a file.
-fn load(name: &str, xml: &str) -> (common::TempFile, Result<Urdf, UrdfError>) {
+fn load(name: &str, xml: &str) -> (tempfile::TempPath, Result<Urdf, UrdfError>) {
     let path = common::temp_file("collision", name, xml);
     let r = load_file(&path, &LoadOptions::default());
     (path, r)

@@ -28,7 +28,7 @@ fn parse(xml: &str) -> Result<Urdf, UrdfError> {
 }
 
 /// Writes `xml` to a fresh file and loads it, so that messages name a file.
-fn load(name: &str, xml: &str) -> (common::TempFile, Result<Urdf, UrdfError>) {
+fn load(name: &str, xml: &str) -> (tempfile::TempPath, Result<Urdf, UrdfError>) {
     let path = common::temp_file("issue12", name, xml);
     let r = load_file(&path, &LoadOptions::default());
     (path, r)

@@ -20,7 +20,7 @@ fn urdf() -> Urdf {
 }
 
 /// Writes `xml` to a fresh file under the temp dir and reads it as an SRDF for [`urdf`].
-fn load(name: &str, xml: &str) -> (common::TempFile, Result<Vec<(String, String)>, UrdfError>) {
+fn load(name: &str, xml: &str) -> (tempfile::TempPath, Result<Vec<(String, String)>, UrdfError>) {
     let path = common::temp_file("srdf", name, xml);
     let r = load_srdf(&path, &urdf());
     (path, r)

@@ -4,33 +4,17 @@
 use kinetik_core::nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use kinetik_core::{Rig, kinematics};
 
-/// A file written for one test, removed with its folder when the value is dropped (the folders
-/// of earlier versions stayed in the temp dir for good). Derefs to its path.
-pub struct TempFile {
-    _dir: tempfile::TempDir,
-    path: std::path::PathBuf,
-}
-
-impl std::ops::Deref for TempFile {
-    type Target = std::path::Path;
-    fn deref(&self) -> &std::path::Path {
-        &self.path
-    }
-}
-
-impl AsRef<std::path::Path> for TempFile {
-    fn as_ref(&self) -> &std::path::Path {
-        &self.path
-    }
-}
-
-/// Writes `text` to `name` in a fresh folder `kinetik-urdf-{tag}-…` under the temp dir (for
-/// loaders' file-and-line messages); the folder goes when the result is dropped.
-pub fn temp_file(tag: &str, name: &str, text: &str) -> TempFile {
-    let dir = tempfile::Builder::new().prefix(&format!("kinetik-urdf-{tag}-")).tempdir().unwrap();
-    let path = dir.path().join(name);
+/// Writes `text` to a fresh file under the temp dir whose name ends in `name` (for loaders'
+/// file-and-line messages); the file is removed when the returned path is dropped.
+pub fn temp_file(tag: &str, name: &str, text: &str) -> tempfile::TempPath {
+    let path = tempfile::Builder::new()
+        .prefix(&format!("kinetik-urdf-{tag}-"))
+        .suffix(name)
+        .tempfile()
+        .unwrap()
+        .into_temp_path();
     std::fs::write(&path, text).unwrap();
-    TempFile { _dir: dir, path }
+    path
 }
 
 /// Asserts that `e`'s message contains every one of `parts`.
