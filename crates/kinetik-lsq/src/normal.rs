@@ -150,6 +150,9 @@ impl NormalEquations {
         let (js, rs) = (j.as_slice(), r.as_slice());
         let structure = ws.structure();
         let g = self.g.as_mut_slice();
+        if one_dense_block(structure, m) && gradient_fixed(js, rs, m, g) {
+            return;
+        }
         match g.len() {
             1 => gradient_by_rows(js, rs, m, 1, structure, g),
             2 => gradient_by_rows(js, rs, m, 2, structure, g),
@@ -209,6 +212,9 @@ impl NormalEquations {
         // Up to 8 parameters, n as a constant: rank-one updates row by row, fully unrolled
         // (faster than column dot products: docs/design.md, "Cost of an iteration").
         let (js, a, st) = (ws.jacobian().as_slice(), self.a.as_mut_slice(), ws.structure());
+        if one_dense_block(st, m) && hessian_fixed(js, m, n, a) {
+            return;
+        }
         match n {
             1 => hessian_by_rows(js, m, 1, st, a),
             2 => hessian_by_rows(js, m, 2, st, a),
@@ -554,6 +560,75 @@ fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructu
         for k in i + 1..n {
             a[k + i * n] = a[i + k * n];
         }
+    }
+}
+
+/// Whether the m rows are one dense block (no diagonal blocks): a single goal, the arm's case.
+#[inline]
+fn one_dense_block(st: &kinetik_core::RowStructure, m: usize) -> bool {
+    st.diagonal_blocks().is_empty() && st.dense_ranges() == [(0, m)]
+}
+
+/// `A = JᵀJ` with both sizes constants, for one position (3 rows) or pose (6 rows) goal and up
+/// to 8 parameters: each entry a column dot product the compiler unrolls and vectorises.
+/// Returns `false` (nothing written) for other sizes.
+#[inline]
+fn hessian_fixed(js: &[f64], m: usize, n: usize, a: &mut [f64]) -> bool {
+    macro_rules! dispatch {
+        ($($m:literal, $n:literal);*) => {
+            match (m, n) {
+                $(($m, $n) => gram::<$m, $n>(js, a),)*
+                _ => return false,
+            }
+        };
+    }
+    dispatch!(3, 1; 3, 2; 3, 3; 3, 4; 3, 5; 3, 6; 3, 7; 3, 8; 6, 1; 6, 2; 6, 3; 6, 4; 6, 5; 6, 6; 6, 7; 6, 8);
+    true
+}
+
+#[inline(always)]
+fn gram<const M: usize, const N: usize>(js: &[f64], a: &mut [f64]) {
+    let (cols, _) = js[..M * N].as_chunks::<M>();
+    let cols: &[[f64; M]; N] = cols.try_into().expect("N columns");
+    let (a, _) = a[..N * N].as_chunks_mut::<N>();
+    let a: &mut [[f64; N]; N] = a.try_into().expect("N columns");
+    for k in 0..N {
+        for i in 0..=k {
+            let mut s = 0.0;
+            for (x, y) in cols[i].iter().zip(&cols[k]) {
+                s += x * y;
+            }
+            a[k][i] = s;
+            a[i][k] = s;
+        }
+    }
+}
+
+/// `g = Jᵀr` with both sizes constants, as [`hessian_fixed`].
+#[inline]
+fn gradient_fixed(js: &[f64], rs: &[f64], m: usize, g: &mut [f64]) -> bool {
+    macro_rules! dispatch {
+        ($($m:literal, $n:literal);*) => {
+            match (m, g.len()) {
+                $(($m, $n) => gradient_of::<$m, $n>(js, rs, g),)*
+                _ => return false,
+            }
+        };
+    }
+    dispatch!(3, 1; 3, 2; 3, 3; 3, 4; 3, 5; 3, 6; 3, 7; 3, 8; 6, 1; 6, 2; 6, 3; 6, 4; 6, 5; 6, 6; 6, 7; 6, 8);
+    true
+}
+
+#[inline(always)]
+fn gradient_of<const M: usize, const N: usize>(js: &[f64], rs: &[f64], g: &mut [f64]) {
+    let (cols, _) = js[..M * N].as_chunks::<M>();
+    let r: &[f64; M] = rs[..M].try_into().expect("M rows");
+    for (gi, c) in g[..N].iter_mut().zip(cols) {
+        let mut s = 0.0;
+        for (x, y) in c.iter().zip(r) {
+            s += x * y;
+        }
+        *gi = s;
     }
 }
 

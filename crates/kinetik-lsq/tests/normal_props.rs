@@ -76,6 +76,28 @@ proptest! {
         prop_assert_eq!(&ne.a, &ne.a.transpose());
     }
 
+    /// One goal, up to 8 parameters: the fixed-size kernels (3 or 6 rows, both sizes constants)
+    /// against nalgebra's products, bit for bit in the symmetry and to rounding in the values.
+    #[test]
+    fn one_goal_kernels_equal_full_products((rig, q) in rig_and_q(8), kind in 0u8..2) {
+        let mut p = Problem::new(rig.clone());
+        add_block(&mut p, kind, &q);
+        let mut ws = p.workspace();
+        p.evaluate(&q, &mut ws, true).unwrap();
+        let (j, r) = (ws.jacobian().clone(), ws.residual().clone());
+        prop_assert_eq!(j.nrows(), if kind == 0 { 6 } else { 3 });
+        let (a_ref, g_ref) = (j.transpose() * &j, j.transpose() * &r);
+        let mut ne = NormalEquations::new(rig.dof());
+        ne.a.fill(f64::NAN); // every entry must be written
+        ne.g.fill(f64::NAN);
+        ne.assemble(&ws);
+        let da = (&ne.a - &a_ref).amax();
+        let dg = (&ne.g - &g_ref).amax();
+        prop_assert!(da <= 1e-12 * (1.0 + a_ref.amax()), "JᵀJ off by {da} (n {})", rig.dof());
+        prop_assert!(dg <= 1e-12 * (1.0 + g_ref.amax()), "Jᵀr off by {dg} (n {})", rig.dof());
+        prop_assert_eq!(&ne.a, &ne.a.transpose());
+    }
+
     /// A step kept in the box by pinning: inside the bounds before any projection, pinned
     /// parameters exactly on a bound, and for every other free parameter the damped model's
     /// gradient `[(JᵀJ + λI) s + Jᵀr]ᵢ` zero (checked with nalgebra's products): the step is the
