@@ -467,12 +467,16 @@ pub fn iterate(
 pub struct StopRule<'a> {
     options: &'a SolverOptions,
     started: Instant,
+    /// cos(½ · the goal tolerance's rotation), computed once (the goal test runs every
+    /// iteration; see [`Goal::is_within`](crate::Goal::is_within)).
+    cos_half_rotation: f64,
 }
 
 impl<'a> StopRule<'a> {
     /// Starts the clock.
     pub fn new(options: &'a SolverOptions, started: Instant) -> Self {
-        StopRule { options, started }
+        let cos_half_rotation = options.goal_tolerance.map_or(1.0, |t| crate::terms::goals::cos_half(t.rotation));
+        StopRule { options, started, cos_half_rotation }
     }
 
     /// Tests made after an accepted iteration that moved f from `before` to `after` with a step
@@ -499,14 +503,13 @@ impl<'a> StopRule<'a> {
     /// `q`), and the required terms' constraints hold there ([`Problem::constraints_hold`],
     /// tested only once the goals are met).
     pub fn goals_met(&self, problem: &Problem, q: &[f64], k: &Kinematics) -> bool {
-        self.options.goal_tolerance.is_some_and(|t| problem.goals_within(k, t.position, t.rotation))
-            && problem.constraints_hold(q, k)
+        self.goals_within(problem, k) && problem.constraints_hold(q, k)
     }
 
     /// Whether `goal_tolerance` is set and every goal is within it for the frames in `k`,
     /// whatever the required terms say.
     pub fn goals_within(&self, problem: &Problem, k: &Kinematics) -> bool {
-        self.options.goal_tolerance.is_some_and(|t| problem.goals_within(k, t.position, t.rotation))
+        self.options.goal_tolerance.is_some_and(|t| problem.goals_within_cos(k, t.position, self.cos_half_rotation))
     }
 
     /// Budget tests made at the end of iteration `iteration` (from 1).

@@ -597,7 +597,13 @@ impl Problem {
     /// Whether every goal is within `position` m and `rotation` rad, from frames already computed
     /// (no allocation).
     pub fn goals_within(&self, k: &Kinematics, position: f64, rotation: f64) -> bool {
-        self.goals.iter().all(|g| g.is_within(&g.tool_frame(k.frame(g.link())), position, rotation))
+        self.goals_within_cos(k, position, crate::terms::goals::cos_half(rotation))
+    }
+
+    /// [`goals_within`](Self::goals_within) with the rotation tolerance given as
+    /// `cos(rotation / 2)` (see [`Goal::is_within`]).
+    pub(crate) fn goals_within_cos(&self, k: &Kinematics, position: f64, cos_half_rotation: f64) -> bool {
+        self.goals.iter().all(|g| g.is_within_cos(&g.tool_frame(k.frame(g.link())), position, cos_half_rotation))
     }
 
     /// Whether the problem has [required](Term::required) terms (collision clearances).

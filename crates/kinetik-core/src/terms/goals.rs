@@ -183,6 +183,12 @@ impl Goal {
     /// quaternion (w, v), since θ = 2·acos|w| is decreasing in |w|.
     #[inline]
     pub fn is_within(&self, x: &Isometry3<f64>, position: f64, rotation: f64) -> bool {
+        self.is_within_cos(x, position, cos_half(rotation))
+    }
+
+    /// [`is_within`](Self::is_within) with `cos(rotation / 2)` given (from [`cos_half`]).
+    #[inline]
+    pub(crate) fn is_within_cos(&self, x: &Isometry3<f64>, position: f64, cos_half_rotation: f64) -> bool {
         if self.has_position() {
             let d2 = (x.translation.vector - self.target.translation.vector).norm_squared();
             if d2 > position * position {
@@ -190,11 +196,8 @@ impl Goal {
             }
         }
         if self.has_rotation() {
-            if rotation >= std::f64::consts::PI {
-                return true;
-            }
             let w = (x.rotation * self.target.rotation.inverse()).as_ref().w.abs();
-            return w >= (0.5 * rotation).cos();
+            return w >= cos_half_rotation;
         }
         true
     }
@@ -221,6 +224,12 @@ impl Goal {
             Vector3::zeros()
         }
     }
+}
+
+/// `cos(rotation / 2)` for the rotation test of [`Goal::is_within`], with a tolerance of π or
+/// more (or +∞) passing every rotation (−∞ then, below any |w|).
+pub(crate) fn cos_half(rotation: f64) -> f64 {
+    if rotation >= std::f64::consts::PI { f64::NEG_INFINITY } else { (0.5 * rotation).cos() }
 }
 
 fn check_isometry(what: &str, x: &Isometry3<f64>) -> Result<()> {
@@ -285,11 +294,14 @@ impl Term for Goal {
             nalgebra::Matrix3::zeros()
         };
         let (has_p, has_r) = (self.has_position(), self.has_rotation());
+        let (sp, dim) = (self.sqrt_wp, self.dim());
         ctx.kinematics.for_each_column(ctx.rig, self.link, &p, |d, lin, ang| {
+            // The column's rows of this goal are contiguous (J is column-major).
             let mut col = jac.column_mut(d);
+            let col = &mut col.as_mut_slice()[..dim];
             if has_p {
                 for a in 0..3 {
-                    col[a] += self.sqrt_wp[a] * lin[a];
+                    col[a] += sp[a] * lin[a];
                 }
             }
             if has_r {
