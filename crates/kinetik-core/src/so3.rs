@@ -13,7 +13,8 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 /// The rotation vector φ (axis · angle, angle in [0, π]) of a unit quaternion.
 ///
 /// Uses `2·atan2(|v|, w)` rather than `2·acos(w)`, which loses half the digits for small
-/// angles; a series below `|v| = 1e-8` avoids dividing by `|v|`.
+/// angles (with w ≥ 0 the first-quadrant kernel of `trig`, within 4 ulps of the platform's
+/// `atan2`); a series below `|v| = 1e-8` avoids dividing by `|v|`.
 #[inline]
 pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     let c = q.as_ref().coords; // (x, y, z, w)
@@ -27,7 +28,7 @@ pub fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
         // θ/n = 2·atan2(n, w)/n = (2/w)(1 − n²/(3w²) + …); w ≈ 1 here.
         v * (2.0 / w) * (1.0 - n * n / (3.0 * w * w))
     } else {
-        v * (2.0 * n.atan2(w) / n)
+        v * (2.0 * crate::trig::atan2_first_quadrant(n, w) / n)
     }
 }
 

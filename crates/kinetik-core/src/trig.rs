@@ -1,4 +1,5 @@
-//! `sin` and `cos` of one angle, inlined into forward kinematics.
+//! `sin` and `cos` of one angle, inlined into forward kinematics, and the first-quadrant
+//! `atan2` of the orientation residual's log map.
 //!
 //! Every revolute joint of every FK pass needs the sine and cosine of half its angle. The
 //! platform's `sincos` is an opaque call (about a hundred instructions in glibc), so the passes'
@@ -61,6 +62,47 @@ fn kernel(r: f64) -> (f64, f64) {
     (r + r * z * s, (1.0 - 0.5 * z) + z2 * c)
 }
 
+/// `atan(j/8)` for j = 0..=8, correctly rounded (computed to 200 bits with mpmath).
+const ATAN_EIGHTHS: [f64; 9] = [
+    0.0,
+    0.124_354_994_546_761_44,
+    0.244_978_663_126_864_14,
+    0.358_770_670_270_572_25,
+    0.463_647_609_000_806_1,
+    0.558_599_315_343_562_4,
+    0.643_501_108_793_284_4,
+    0.718_829_999_621_624_5,
+    std::f64::consts::FRAC_PI_4,
+];
+
+/// `atan2(y, x)` for `y ≥ 0` and `x ≥ 0` (the first quadrant: all [`log`](crate::so3::log)
+/// needs, with `y = |v|` and `x = |w|` of a quaternion). The platform's `atan2` is an opaque
+/// call of about 130 instructions; this is a few dozen, inlined. By the half-angle identity
+/// `atan2(y, x) = 2·atan(t)` with `t = y / (√(x² + y²) + x) ∈ [0, 1]`, no branch on which of
+/// x and y is larger; then `atan t = atan(c) + atan(u)` with `c` the nearest eighth and
+/// `u = (t − c) / (1 + t·c)`, |u| ≤ 1/16, where a Taylor series to u¹³ has a remainder below
+/// 1e-18 relative. `(0, 0)` gives NaN (the log map never asks). Derivation and error bound:
+/// `docs/design.md` ("The log map's atan2").
+#[inline]
+pub(crate) fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
+    let h = (x * x + y * y).sqrt();
+    2.0 * atan_unit(y / (h + x))
+}
+
+/// `atan t` for `t ∈ [0, 1]` (a little beyond 1 from rounding is fine).
+#[inline]
+fn atan_unit(t: f64) -> f64 {
+    let j = (t * 8.0 + ROUND) - ROUND; // the nearest integer, 0..=8
+    let c = 0.125 * j;
+    // t − c is exact (Sterbenz) wherever c ≠ 0; for c = 0, u = t.
+    let u = (t - c) / (1.0 + t * c);
+    let z = u * u;
+    let z2 = z * z;
+    // atan u = u + u·z·A(z), A = Σ (−1)^k z^(k−1) / (2k+1), k = 1..6, by Estrin's scheme.
+    let a = (-1.0 / 3.0 + z / 5.0) + (-1.0 / 7.0 + z / 9.0) * z2 + (-1.0 / 11.0 + z / 13.0) * (z2 * z2);
+    ATAN_EIGHTHS[(j as usize).min(8)] + (u + u * z * a)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,6 +152,39 @@ mod tests {
             let (s, c) = sin_cos(x);
             assert!(s.is_nan() && c.is_nan());
         }
+    }
+
+    /// The atan kernel is within 2 ulps of the platform's `atan` densely over [0, 1] (and at
+    /// its ends exactly), and the first-quadrant atan2 within 4 ulps of the platform's `atan2`
+    /// over angles from 1e-300 to π/2 and radii from 1e-150 to 1e150 (quaternions are unit,
+    /// but the identity holds for any radius).
+    #[test]
+    fn atan2_agrees_with_the_platform() {
+        let mut worst: f64 = 0.0;
+        let n = 400_000;
+        for i in 0..=n {
+            let t = i as f64 / n as f64;
+            worst = worst.max(ulps(atan_unit(t), t.atan()));
+        }
+        assert!(worst <= 2.0, "atan: worst error {worst} ulps");
+        assert_eq!(atan_unit(0.0), 0.0);
+        assert_eq!(atan_unit(1.0), std::f64::consts::FRAC_PI_4);
+        let mut worst: f64 = 0.0;
+        for i in 0..=20_000 {
+            let a = std::f64::consts::FRAC_PI_2 * i as f64 / 20_000.0;
+            for radius in [1e-150, 1e-3, 1.0, 1.0 + 1e-15, 7.5, 1e150] {
+                let (y, x) = (radius * a.sin(), radius * a.cos().max(0.0));
+                worst = worst.max(ulps(atan2_first_quadrant(y, x), y.atan2(x)));
+            }
+        }
+        for a in [1e-300f64, 1e-30, 1e-16, 1e-8, 1e-4] {
+            let (y, x) = (a.sin(), a.cos());
+            worst = worst.max(ulps(atan2_first_quadrant(y, x), y.atan2(x)));
+        }
+        assert!(worst <= 4.0, "atan2: worst error {worst} ulps");
+        assert_eq!(atan2_first_quadrant(1.0, 0.0), std::f64::consts::FRAC_PI_2);
+        assert_eq!(atan2_first_quadrant(0.0, 1.0), 0.0);
+        assert!(atan2_first_quadrant(f64::NAN, 1.0).is_nan() && atan2_first_quadrant(0.0, 0.0).is_nan());
     }
 
     /// The reduction holds over its whole range: within 4 ulps (absolute) of the platform's
