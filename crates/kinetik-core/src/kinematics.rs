@@ -154,17 +154,19 @@ impl Kinematics {
             };
             if let Some(dof) = dof {
                 let frame = &self.frames[j.index() + 1];
-                match joint.kind {
+                // One call site for `f`, so the compiler inlines the caller's closure (with two,
+                // the goal's column update stayed a call per column: half its Jacobian's cost).
+                let column = match joint.kind {
                     JointKind::Revolute { axis } => {
                         let a = frame.rotation * axis.into_inner();
                         let o = frame.translation.vector;
-                        f(dof, m * a.cross(&(point - o)), m * a);
+                        Some((m * a.cross(&(point - o)), m * a))
                     }
-                    JointKind::Prismatic { axis } => {
-                        let a = frame.rotation * axis.into_inner();
-                        f(dof, m * a, Vector3::zeros());
-                    }
-                    JointKind::Fixed => {}
+                    JointKind::Prismatic { axis } => Some((m * (frame.rotation * axis.into_inner()), Vector3::zeros())),
+                    JointKind::Fixed => None,
+                };
+                if let Some((lin, ang)) = column {
+                    f(dof, lin, ang);
                 }
             }
             cur = rig.moving_joint(joint.parent);
