@@ -45,10 +45,11 @@ pub enum Damping {
 }
 
 impl Default for Damping {
-    /// [`Damping::Chan`] with c = 0.1: the fastest rule at equal success in the measurements of
-    /// `docs/benchmarks.md` (Panda and UR5 pose targets from the zero pose, with restarts).
+    /// [`Damping::Chan`] with c = 0.05: the fastest rule at equal success in the measurements of
+    /// `docs/benchmarks.md` (arm pose targets from the zero pose, with restarts, stopping at the
+    /// defaults' goal tolerance).
     fn default() -> Self {
-        Damping::Chan { scale: 0.1 }
+        Damping::Chan { scale: 0.05 }
     }
 }
 
@@ -57,7 +58,7 @@ impl Default for Damping {
 pub struct LmOptions {
     /// Shared iteration limits and tolerances.
     pub solver: SolverOptions,
-    /// The damping rule. Default [`Damping::Chan`] with c = 0.1 (measured best).
+    /// The damping rule. Default [`Damping::Chan`] with c = 0.05 (measured best).
     pub damping: Damping,
     /// Scale the damping by `diag(JᵀJ)` (Marquardt 1963) instead of the identity. Default off.
     pub marquardt_scaling: bool,
