@@ -246,8 +246,30 @@ pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, envel
             ci[j] -= dot(&cj[lo..j], &ci[lo..j]);
         }
     }
-    solve_factored(h, x, n);
+    solve_factored_envelope(h, x, n, first);
     true
+}
+
+/// [`solve_factored`] within the envelope: column i of U is zero above row `first[i]`, so the
+/// forward sweep's dot products start there, and the backward sweep runs by columns
+/// (`x[k] −= U[k][i]·x[i]` for the envelope's rows k of column i, contiguous) instead of along
+/// the rows of U, which are strided and mostly zero.
+#[inline]
+fn solve_factored_envelope(h: &[f64], x: &mut [f64], n: usize, first: &[usize]) {
+    for i in 0..n {
+        let f = first[i];
+        let s = dot(&h[i * n + f..i * n + i], &x[f..i]);
+        x[i] -= s;
+    }
+    for (i, xi) in x.iter_mut().enumerate() {
+        *xi *= h[i + i * n];
+    }
+    for i in (0..n).rev() {
+        let (f, xi) = (first[i], x[i]);
+        for (xk, u) in x[f..i].iter_mut().zip(&h[i * n + f..i * n + i]) {
+            *xk -= u * xi;
+        }
+    }
 }
 
 /// Step j of the column LDLᵀ: scales column j's entries `W[k][j]` (rows `from..j`; those above
