@@ -31,9 +31,20 @@ impl NormalEquations {
     /// free system (pivoted Cholesky, so a singular `JᵀJ` still yields a least-squares step).
     pub fn solve(&mut self, damping: impl Fn(usize, f64) -> f64, rel_tol: f64) -> usize {
         let n = self.dim();
-        self.form_system(&damping);
         // Fast path: plain Cholesky; a singular system falls back to the pivoted factorisation.
-        let rank = if cholesky_solve_envelope(&mut self.h, &mut self.step, &self.envelope, rel_tol) {
+        let solved = if self.place.is_empty() {
+            self.form_system(&damping);
+            cholesky_solve_envelope(&mut self.h, &mut self.step, &self.envelope, rel_tol)
+        } else {
+            // The envelope's order (trunk last): the system formed permuted, solved, put back.
+            self.form_placed(&damping);
+            let ok = cholesky_solve_envelope(&mut self.h, &mut self.placed, &self.envelope, rel_tol);
+            for (s, &p) in self.step.iter_mut().zip(&self.place) {
+                *s = self.placed[p];
+            }
+            ok
+        };
+        let rank = if solved {
             n
         } else {
             self.form_system(&damping);
@@ -108,6 +119,48 @@ impl NormalEquations {
             7 => parts.form(7, damping),
             8 => parts.form(8, damping),
             n => parts.form(n, damping),
+        }
+    }
+}
+
+impl NormalEquations {
+    /// [`form_system`](Self::form_system) with parameter i at position `place[i]` of the
+    /// system (`h`, and the right side in `placed`): the envelope's fill-reducing order. Only
+    /// the envelope of the upper triangle is written, all the factorisation reads.
+    fn form_placed(&mut self, damping: &impl Fn(usize, f64) -> f64) {
+        let n = self.dim();
+        let (h, a, x, g) = (self.h.as_mut_slice(), self.a.as_slice(), self.placed.as_mut_slice(), self.g.as_slice());
+        let (active, pinned, pinned_step) = (&self.active, &self.pinned, &self.pinned_step);
+        let (place, order, env) = (&self.place, &self.order, &self.envelope);
+        for (p, &k) in order.iter().enumerate() {
+            let col = &a[k * n..(k + 1) * n];
+            for r in env.first(p)..=p {
+                h[r + p * n] = col[order[r]];
+            }
+        }
+        for (i, &pi) in place.iter().enumerate() {
+            x[pi] = -g[i];
+        }
+        for j in 0..n {
+            if pinned[j] {
+                let sj = pinned_step[j];
+                for (&aij, &pi) in a[j * n..(j + 1) * n].iter().zip(place) {
+                    x[pi] -= aij * sj;
+                }
+            }
+        }
+        for i in 0..n {
+            let p = place[i];
+            if active[i] || pinned[i] {
+                h[p * n + env.first(p)..p * n + p].fill(0.0);
+                for &k in env.reach(p) {
+                    h[p + k * n] = 0.0;
+                }
+                h[p + p * n] = 1.0;
+                x[p] = if pinned[i] { pinned_step[i] } else { 0.0 };
+            } else {
+                h[p + p * n] += damping(i, a[i + i * n]);
+            }
         }
     }
 }

@@ -203,6 +203,16 @@ impl Envelope {
         Envelope::new(first)
     }
 
+    /// The first row of column j's envelope.
+    pub(crate) fn first(&self, j: usize) -> usize {
+        self.first[j]
+    }
+
+    /// The later columns whose envelope reaches row j (row j's entries right of the diagonal).
+    pub(crate) fn reach(&self, j: usize) -> &[usize] {
+        &self.reach[self.start[j]..self.start[j + 1]]
+    }
+
     /// Entries of the upper triangle inside the envelope.
     pub fn size(&self) -> usize {
         self.first.iter().enumerate().map(|(j, f)| j - f + 1).sum()

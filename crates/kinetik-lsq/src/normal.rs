@@ -49,6 +49,14 @@ pub struct NormalEquations {
     /// from the workspace's structure): the envelope of `A` (the factorisation keeps it:
     /// docs/design.md, "Sparse normal equations"). Empty otherwise (dense).
     pub(crate) envelope: crate::linalg::Envelope,
+    /// With the envelope: parameter i's position in the factorisation's order, which puts the
+    /// columns shared by the most blocks last (a humanoid's trunk, shared by both arms' goals:
+    /// then neither arm's envelope spans the other's columns), and the right side and solution
+    /// in that order (`order` is the inverse map: the parameter at each position). Empty when
+    /// the parameters' own order is kept.
+    pub(crate) place: Vec<usize>,
+    pub(crate) order: Vec<usize>,
+    pub(crate) placed: DVector<f64>,
 }
 
 impl NormalEquations {
@@ -77,6 +85,9 @@ impl NormalEquations {
             yw: DVector::zeros(0),
             zw: Vec::new(),
             envelope: Default::default(),
+            place: Vec::new(),
+            order: Vec::new(),
+            placed: DVector::zeros(0),
         }
     }
 
@@ -107,9 +118,41 @@ impl NormalEquations {
         if n <= 8 {
             return ne;
         }
-        let envelope = crate::linalg::Envelope::from_blocks(n, blocks);
+        let mut envelope = crate::linalg::Envelope::from_blocks(n, blocks);
+        // The order with the columns in the fewest blocks first (ties in their own order), if
+        // its envelope is smaller: docs/design.md, "Sparse normal equations".
+        let mut count = vec![0usize; n];
+        for b in blocks {
+            for &c in &b.columns {
+                count[c] += 1;
+            }
+        }
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&c| (count[c], c));
+        let mut place = vec![0; n];
+        for (p, &c) in order.iter().enumerate() {
+            place[c] = p;
+        }
+        let placed_blocks: Vec<kinetik_core::ColumnBlock> = blocks
+            .iter()
+            .map(|b| {
+                let mut columns: Vec<usize> = b.columns.iter().map(|&c| place[c]).collect();
+                columns.sort_unstable();
+                kinetik_core::ColumnBlock { rows: b.rows, columns }
+            })
+            .collect();
+        let reordered = crate::linalg::Envelope::from_blocks(n, &placed_blocks);
+        let reorder = reordered.size() < envelope.size();
+        if reorder {
+            envelope = reordered;
+        }
         if 2 * envelope.size() <= n * (n + 1) / 2 {
             ne.envelope = envelope;
+            if reorder {
+                ne.place = place;
+                ne.order = order;
+                ne.placed = DVector::zeros(n);
+            }
         }
         ne
     }
@@ -118,6 +161,12 @@ impl NormalEquations {
     /// [`RowStructure::column_blocks`](kinetik_core::RowStructure::column_blocks)).
     pub fn uses_column_blocks(&self) -> bool {
         !self.envelope.is_empty()
+    }
+
+    /// Whether the envelope factorisation runs in its own parameter order, the columns shared
+    /// by the most row blocks last (docs/design.md, "Sparse normal equations").
+    pub fn reorders(&self) -> bool {
+        !self.place.is_empty()
     }
 
     /// Whether the Woodbury form (diagonal blocks present) is the dual form of these buffers.

@@ -98,6 +98,66 @@ proptest! {
         prop_assert_eq!(&ne.a, &ne.a.transpose());
     }
 
+    /// The envelope's own order (the columns shared by the most goals last) changes only the
+    /// order of the work: on trees with several goals, narrow bounds (so that parameters are
+    /// active or pinned) and a regulariser or not, the step in the box equals the dense
+    /// factorisation's (the buffers made without the rows' column blocks), and the step of
+    /// `solve` alone with an active set equals nalgebra's Cholesky of the reduced system.
+    #[test]
+    fn reordered_envelope_steps_equal_the_dense_ones(
+        (rig, q) in rig_and_q(20),
+        picks in prop::collection::vec((0usize..1000, any::<bool>()), 2..5),
+        widths in prop::collection::vec((0.0f64..0.3, 0.0f64..0.3), 20),
+        diagonal in any::<bool>(),
+        lambda in 1e-4f64..1.0,
+    ) {
+        let n = rig.dof();
+        let mut p = Problem::new(rig.clone());
+        for &(l, pose) in &picks {
+            let link = LinkId::new(1 + l % (rig.link_count() - 1));
+            let target = link_pose(&rig, link, &q.iter().map(|x| x + 0.2).collect::<Vec<_>>()).unwrap();
+            let goal = if pose { Goal::pose(link, target) } else { Goal::position(link, Point3::from(target.translation.vector)) };
+            p.add_goal(goal).unwrap();
+        }
+        if diagonal {
+            p.add_term(Regularization::new(vec![0.3; n], vec![0.1; n])).unwrap();
+        }
+        for i in 0..n {
+            let (below, above) = widths[i];
+            p.set_bounds(i, q[i] - below, q[i] + above).unwrap();
+        }
+        let mut ws = p.workspace();
+        p.evaluate(&q, &mut ws, true).unwrap();
+        let m = p.residual_dim();
+        let mut sparse = NormalEquations::with_structure(n, m, ws.structure());
+        let mut dense = NormalEquations::with_residuals(n, 0);
+        for ne in [&mut sparse, &mut dense] {
+            ne.assemble(&ws);
+            ne.update_active_set(&q, p.bounds());
+            ne.solve_in_box(&q, p.bounds(), |ne| {
+                ne.solve(|_, _| lambda, 1e-14);
+            });
+        }
+        let d = (&sparse.step - &dense.step).amax();
+        prop_assert!(d <= 1e-9 * (1.0 + dense.step.amax()), "box steps differ by {d} (n {n}, reordered {})", sparse.reorders());
+        // `solve` alone with the active set, against the reduced system by nalgebra.
+        sparse.solve(|_, _| lambda, 1e-14);
+        let free: Vec<usize> = (0..n).filter(|&i| !sparse.active[i]).collect();
+        let k = free.len();
+        if k > 0 {
+            let a = DMatrix::from_fn(k, k, |r, c| sparse.a[(free[r], free[c])] + if r == c { lambda } else { 0.0 });
+            let b = DVector::from_fn(k, |r, _| -sparse.g[free[r]]);
+            let reference = a.cholesky().expect("SPD: λ > 0").solve(&b);
+            for (r, &i) in free.iter().enumerate() {
+                let e = (sparse.step[i] - reference[r]).abs();
+                prop_assert!(e <= 1e-9 * (1.0 + reference.amax()), "dof {i}: {} against {}", sparse.step[i], reference[r]);
+            }
+        }
+        for i in (0..n).filter(|&i| sparse.active[i]) {
+            prop_assert_eq!(sparse.step[i], 0.0);
+        }
+    }
+
     /// A step kept in the box by pinning: inside the bounds before any projection, pinned
     /// parameters exactly on a bound, and for every other free parameter the damped model's
     /// gradient `[(JᵀJ + λI) s + Jᵀr]ᵢ` zero (checked with nalgebra's products): the step is the
@@ -240,6 +300,21 @@ proptest! {
 
 /// A workspace made for another block layout of the same shape is refused, not misread: the
 /// solvers' scratch is reused across problems, and the structure decides how `JᵀJ` is formed.
+/// The built-in humanoid's hand goals share the spine: the factorisation reorders (so the
+/// test above meets such trees), as docs/design.md ("Sparse normal equations") derives.
+#[test]
+fn a_shared_trunk_is_factorised_last() {
+    let rig = kinetik_core::rigs::humanoid();
+    let mut p = Problem::new(rig.clone());
+    for name in &kinetik_core::rigs::HUMANOID_EFFECTORS[..4] {
+        let link = rig.link_id(name).unwrap();
+        p.add_goal(Goal::pose(link, link_pose(&rig, link, &rig.mid_pose()).unwrap())).unwrap();
+    }
+    let ws = p.workspace();
+    let ne = NormalEquations::with_structure(rig.dof(), p.residual_dim(), ws.structure());
+    assert!(ne.uses_column_blocks() && ne.reorders());
+}
+
 #[test]
 fn workspace_of_another_layout_is_refused() {
     let rig = kinetik_core::rigs::panda();
