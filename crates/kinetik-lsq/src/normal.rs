@@ -17,7 +17,9 @@ use crate::linalg::{cholesky_solve, dot4 as dot};
 /// Scratch for one bounded step: `A = JᵀJ`, `g = Jᵀr`, the damped system and the step.
 #[derive(Debug, Clone)]
 pub struct NormalEquations {
-    /// `JᵀJ` at the current point.
+    /// `JᵀJ` at the current point. Written by the `assemble` methods only: with column blocks
+    /// ([`uses_column_blocks`](Self::uses_column_blocks)) the entries outside the blocks are
+    /// left as they are, zero since creation.
     pub a: DMatrix<f64>,
     /// `Jᵀr` at the current point (half the gradient of f).
     pub g: DVector<f64>,
@@ -226,8 +228,21 @@ impl NormalEquations {
         let blocks = ws.structure().column_blocks().unwrap_or_default();
         for b in blocks {
             let (s, e) = b.rows;
-            for &i in &b.columns {
-                g[i] += dot(&js[i * m + s..i * m + e], &rs[s..e]);
+            let r = &rs[s..e];
+            if let Ok(r6) = <&[f64; 6]>::try_from(r) {
+                // A pose goal's 6 rows as a constant, as in `block_products`.
+                for &i in &b.columns {
+                    let c: &[f64; 6] = js[i * m + s..i * m + e].try_into().expect("6 rows");
+                    let mut v = 0.0;
+                    for (p, q) in c.iter().zip(r6) {
+                        v += p * q;
+                    }
+                    g[i] += v;
+                }
+            } else {
+                for &i in &b.columns {
+                    g[i] += dot(&js[i * m + s..i * m + e], r);
+                }
             }
         }
         for &d in ws.structure().diagonal_blocks() {
@@ -279,21 +294,39 @@ impl NormalEquations {
     }
 
     /// `A = JᵀJ` as the sum of each dense block's product over its own columns (a humanoid's
-    /// limbs share only the trunk's columns), plus the diagonal blocks; then mirrored.
+    /// limbs share only the trunk's columns), plus the diagonal blocks; then mirrored. Only the
+    /// blocks' entries and the diagonal are written: the others are zero from the buffers'
+    /// creation on (and clearing all n² entries was a quarter of this on the G1-like humanoid).
     fn hessian_by_blocks(&mut self, ws: &Workspace) {
         let j = ws.jacobian();
         let (m, n) = (j.nrows(), j.ncols());
         let js = j.as_slice();
         let a = self.a.as_mut_slice();
-        a.fill(0.0);
         let blocks = ws.structure().column_blocks().unwrap_or_default();
         for b in blocks {
-            let (s, e) = b.rows;
             for (x, &i) in b.columns.iter().enumerate() {
-                let ci = &js[i * m + s..i * m + e];
                 for &k in &b.columns[x..] {
-                    // Upper triangle: A[i][k], i ≤ k, column-major.
-                    a[i + k * n] += dot(ci, &js[k * m + s..k * m + e]);
+                    a[i + k * n] = 0.0;
+                }
+            }
+        }
+        for i in 0..n {
+            a[i + i * n] = 0.0;
+        }
+        for b in blocks {
+            let (s, e) = b.rows;
+            // A goal's 3 or 6 rows as a constant: each product unrolls.
+            match e - s {
+                6 => block_products::<6>(js, m, n, s, &b.columns, a),
+                3 => block_products::<3>(js, m, n, s, &b.columns, a),
+                _ => {
+                    for (x, &i) in b.columns.iter().enumerate() {
+                        let ci = &js[i * m + s..i * m + e];
+                        for &k in &b.columns[x..] {
+                            // Upper triangle: A[i][k], i ≤ k, column-major.
+                            a[i + k * n] += dot(ci, &js[k * m + s..k * m + e]);
+                        }
+                    }
                 }
             }
         }
@@ -608,6 +641,23 @@ fn hessian_by_rows(js: &[f64], m: usize, n: usize, st: &kinetik_core::RowStructu
         }
         for k in i + 1..n {
             a[k + i * n] = a[i + k * n];
+        }
+    }
+}
+
+/// Adds one block's `J_bᵀ J_b` (its `R` rows from `s`, its columns `cols`) to the upper
+/// triangle of `a`.
+#[inline(always)]
+fn block_products<const R: usize>(js: &[f64], m: usize, n: usize, s: usize, cols: &[usize], a: &mut [f64]) {
+    let col = |i: usize| -> &[f64; R] { js[i * m + s..i * m + s + R].try_into().expect("R rows") };
+    for (x, &i) in cols.iter().enumerate() {
+        let ci = col(i);
+        for &k in &cols[x..] {
+            let mut v = 0.0;
+            for (p, q) in ci.iter().zip(col(k)) {
+                v += p * q;
+            }
+            a[i + k * n] += v;
         }
     }
 }

@@ -255,11 +255,15 @@ proptest! {
             p.add_term(Regularization::new(vec![0.3; n], vec![0.1; n])).unwrap();
         }
         let mut ws = p.workspace();
+        // Assembled first at another point: the block path rewrites only the blocks' entries,
+        // so what it leaves from an earlier assembly must not show.
+        let mut ne = NormalEquations::with_structure(n, p.residual_dim(), ws.structure());
+        p.evaluate(&q.iter().map(|x| x - 0.7).collect::<Vec<_>>(), &mut ws, true).unwrap();
+        ne.assemble(&ws);
         p.evaluate(&q, &mut ws, true).unwrap();
         let j = ws.jacobian().clone();
         let r = ws.residual().clone();
         let (a_ref, g_ref) = (j.transpose() * &j, j.transpose() * &r);
-        let mut ne = NormalEquations::with_structure(n, p.residual_dim(), ws.structure());
         ne.assemble(&ws);
         let scale = 1.0 + a_ref.amax();
         let da = (&ne.a - &a_ref).amax();
