@@ -48,6 +48,24 @@ fn add_block(p: &mut Problem, kind: u8, q: &[f64]) {
     }
 }
 
+/// Goals on the links `picks` names (link index, pose or position), at targets FK puts 0.2 rad
+/// from `q`, and a regulariser (a diagonal block) if `diagonal`.
+fn goals_problem(rig: &kinetik_core::Rig, q: &[f64], picks: &[(usize, bool)], diagonal: bool) -> Problem {
+    let n = rig.dof();
+    let mut p = Problem::new(rig.clone());
+    for &(l, pose) in picks {
+        let link = LinkId::new(1 + l % (rig.link_count() - 1));
+        let target = link_pose(rig, link, &q.iter().map(|x| x + 0.2).collect::<Vec<_>>()).unwrap();
+        let goal =
+            if pose { Goal::pose(link, target) } else { Goal::position(link, Point3::from(target.translation.vector)) };
+        p.add_goal(goal).unwrap();
+    }
+    if diagonal {
+        p.add_term(Regularization::new(vec![0.3; n], vec![0.1; n])).unwrap();
+    }
+    p
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
@@ -112,16 +130,7 @@ proptest! {
         lambda in 1e-4f64..1.0,
     ) {
         let n = rig.dof();
-        let mut p = Problem::new(rig.clone());
-        for &(l, pose) in &picks {
-            let link = LinkId::new(1 + l % (rig.link_count() - 1));
-            let target = link_pose(&rig, link, &q.iter().map(|x| x + 0.2).collect::<Vec<_>>()).unwrap();
-            let goal = if pose { Goal::pose(link, target) } else { Goal::position(link, Point3::from(target.translation.vector)) };
-            p.add_goal(goal).unwrap();
-        }
-        if diagonal {
-            p.add_term(Regularization::new(vec![0.3; n], vec![0.1; n])).unwrap();
-        }
+        let mut p = goals_problem(&rig, &q, &picks, diagonal);
         for i in 0..n {
             let (below, above) = widths[i];
             p.set_bounds(i, q[i] - below, q[i] + above).unwrap();
@@ -244,16 +253,7 @@ proptest! {
         ridge in 1e-4f64..1.0,
     ) {
         let n = rig.dof();
-        let mut p = Problem::new(rig.clone());
-        for &(l, pose) in &picks {
-            let link = LinkId::new(1 + l % (rig.link_count() - 1));
-            let target = link_pose(&rig, link, &q.iter().map(|x| x + 0.2).collect::<Vec<_>>()).unwrap();
-            let goal = if pose { Goal::pose(link, target) } else { Goal::position(link, Point3::from(target.translation.vector)) };
-            p.add_goal(goal).unwrap();
-        }
-        if diagonal {
-            p.add_term(Regularization::new(vec![0.3; n], vec![0.1; n])).unwrap();
-        }
+        let p = goals_problem(&rig, &q, &picks, diagonal);
         let mut ws = p.workspace();
         // Assembled first at another point: the block path rewrites only the blocks' entries,
         // so what it leaves from an earlier assembly must not show.
