@@ -81,10 +81,12 @@ const ATAN_EIGHTHS: [f64; 9] = [
 /// `atan2(y, x) = 2·atan(t)` with `t = y / (√(x² + y²) + x) ∈ [0, 1]`, no branch on which of
 /// x and y is larger; then `atan t = atan(c) + atan(u)` with `c` the nearest eighth and
 /// `u = (t − c) / (1 + t·c)`, |u| ≤ 1/16, where a Taylor series to u¹³ has a remainder below
-/// 1e-18 relative. `(0, 0)` gives NaN (the log map never asks). Derivation and error bound:
-/// `docs/design.md` ("The log map's atan2").
+/// 1e-18 relative. Valid for radii √(x² + y²) from about 1e-154 to 1e154, where x² + y²
+/// neither underflows nor overflows (a quaternion's is 1); `(0, 0)` gives NaN (the log map
+/// never asks). Derivation and error bound: `docs/design.md` ("The log map's atan2").
 #[inline]
 pub(crate) fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
+    debug_assert!(!(x < 0.0 || y < 0.0), "atan2_first_quadrant({y}, {x}): outside the first quadrant");
     let h = (x * x + y * y).sqrt();
     2.0 * atan_unit(y / (h + x))
 }
@@ -106,6 +108,12 @@ fn atan_unit(t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The larger of a worst error so far and a new one, where a NaN error wins (`f64::max`
+    /// would drop it, and a kernel returning NaN would pass).
+    fn worse(worst: f64, e: f64) -> f64 {
+        if e <= worst { worst } else { e }
+    }
 
     /// Distance in units in the last place between two finite floats of the same sign (or
     /// both tiny): the reference is the platform's correctly rounded-to-an-ulp `sin_cos`.
@@ -130,8 +138,8 @@ mod tests {
             let (s0, c0) = x.sin_cos();
             // Near a zero of sin or cos the relative error of the value means nothing: compare
             // absolutely there (an ulp of 1).
-            worst = worst.max(ulps(s, s0).min((s - s0).abs() / f64::EPSILON));
-            worst = worst.max(ulps(c, c0).min((c - c0).abs() / f64::EPSILON));
+            worst = worse(worst, ulps(s, s0).min((s - s0).abs() / f64::EPSILON));
+            worst = worse(worst, ulps(c, c0).min((c - c0).abs() / f64::EPSILON));
         }
         assert!(worst <= 2.0, "worst error {worst} ulps");
         for k in -40..=40 {
@@ -157,14 +165,14 @@ mod tests {
     /// The atan kernel is within 2 ulps of the platform's `atan` densely over [0, 1] (and at
     /// its ends exactly), and the first-quadrant atan2 within 4 ulps of the platform's `atan2`
     /// over angles from 1e-300 to π/2 and radii from 1e-150 to 1e150 (quaternions are unit,
-    /// but the identity holds for any radius).
+    /// but the identity holds wherever x² + y² is a normal float).
     #[test]
     fn atan2_agrees_with_the_platform() {
         let mut worst: f64 = 0.0;
         let n = 400_000;
         for i in 0..=n {
             let t = i as f64 / n as f64;
-            worst = worst.max(ulps(atan_unit(t), t.atan()));
+            worst = worse(worst, ulps(atan_unit(t), t.atan()));
         }
         assert!(worst <= 2.0, "atan: worst error {worst} ulps");
         assert_eq!(atan_unit(0.0), 0.0);
@@ -174,12 +182,12 @@ mod tests {
             let a = std::f64::consts::FRAC_PI_2 * i as f64 / 20_000.0;
             for radius in [1e-150, 1e-3, 1.0, 1.0 + 1e-15, 7.5, 1e150] {
                 let (y, x) = (radius * a.sin(), radius * a.cos().max(0.0));
-                worst = worst.max(ulps(atan2_first_quadrant(y, x), y.atan2(x)));
+                worst = worse(worst, ulps(atan2_first_quadrant(y, x), y.atan2(x)));
             }
         }
         for a in [1e-300f64, 1e-30, 1e-16, 1e-8, 1e-4] {
             let (y, x) = (a.sin(), a.cos());
-            worst = worst.max(ulps(atan2_first_quadrant(y, x), y.atan2(x)));
+            worst = worse(worst, ulps(atan2_first_quadrant(y, x), y.atan2(x)));
         }
         assert!(worst <= 4.0, "atan2: worst error {worst} ulps");
         assert_eq!(atan2_first_quadrant(1.0, 0.0), std::f64::consts::FRAC_PI_2);

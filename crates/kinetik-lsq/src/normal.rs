@@ -59,6 +59,18 @@ pub struct NormalEquations {
     pub(crate) place: Vec<usize>,
     pub(crate) order: Vec<usize>,
     pub(crate) placed: DVector<f64>,
+    /// A fingerprint of the column blocks the buffers were made for: the block path writes only
+    /// their entries of `A`, so a workspace of another layout would leave stale ones (checked in
+    /// debug builds; the solvers pair buffers and workspace through `Problem::check`).
+    pub(crate) blocks_seen: u64,
+}
+
+/// A fingerprint of column blocks (rows and columns), for [`NormalEquations::blocks_seen`].
+fn fingerprint(blocks: &[kinetik_core::ColumnBlock]) -> u64 {
+    let mix = |h: u64, x: usize| h.wrapping_mul(0x100_0000_01b3).wrapping_add(x as u64 + 1);
+    blocks
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325, |h, b| b.columns.iter().fold(mix(mix(h, b.rows.0), b.rows.1), |h, &c| mix(h, c)))
 }
 
 impl NormalEquations {
@@ -90,6 +102,7 @@ impl NormalEquations {
             place: Vec::new(),
             order: Vec::new(),
             placed: DVector::zeros(0),
+            blocks_seen: 0,
         }
     }
 
@@ -150,6 +163,7 @@ impl NormalEquations {
         }
         if 2 * envelope.size() <= n * (n + 1) / 2 {
             ne.envelope = envelope;
+            ne.blocks_seen = fingerprint(blocks);
             if reorder {
                 ne.place = place;
                 ne.order = order;
@@ -301,8 +315,9 @@ impl NormalEquations {
         let j = ws.jacobian();
         let (m, n) = (j.nrows(), j.ncols());
         let js = j.as_slice();
-        let a = self.a.as_mut_slice();
         let blocks = ws.structure().column_blocks().unwrap_or_default();
+        debug_assert_eq!(fingerprint(blocks), self.blocks_seen, "a workspace of another layout than these buffers'");
+        let a = self.a.as_mut_slice();
         for b in blocks {
             for (x, &i) in b.columns.iter().enumerate() {
                 for &k in &b.columns[x..] {

@@ -117,17 +117,21 @@ proptest! {
     }
 
     /// The envelope's own order (the columns shared by the most goals last) changes only the
-    /// order of the work: on trees with several goals, narrow bounds (so that parameters are
-    /// active or pinned) and a regulariser or not, the step in the box equals the dense
-    /// factorisation's (the buffers made without the rows' column blocks), and the step of
-    /// `solve` alone with an active set equals nalgebra's Cholesky of the reduced system.
+    /// order of the work: on trees with several goals, narrow bounds (some of them at θ, so that
+    /// parameters are active, others pinned), a regulariser or not, and a damping that differs
+    /// per parameter (so the system's diagonal must be damped by the parameter's own index):
+    /// - with λ > 0, the step in the box equals the dense factorisation's (the buffers made
+    ///   without the rows' column blocks), and `solve` alone with the active set equals
+    ///   nalgebra's Cholesky of the reduced system;
+    /// - with λ = 0 (a singular system falls back to the pivoted factorisation), the step still
+    ///   zeroes the model's gradient on every parameter it leaves off a bound.
     #[test]
     fn reordered_envelope_steps_equal_the_dense_ones(
         (rig, q) in rig_and_q(20),
         picks in prop::collection::vec((0usize..1000, any::<bool>()), 2..5),
-        widths in prop::collection::vec((0.0f64..0.3, 0.0f64..0.3), 20),
+        widths in prop::collection::vec((prop_oneof![Just(0.0), 0.0f64..0.3], prop_oneof![Just(0.0), 0.0f64..0.3]), 20),
         diagonal in any::<bool>(),
-        lambda in 1e-4f64..1.0,
+        lambda in prop_oneof![Just(0.0), 1e-4f64..1.0],
     ) {
         let n = rig.dof();
         let mut p = goals_problem(&rig, &q, &picks, diagonal);
@@ -138,25 +142,43 @@ proptest! {
         let mut ws = p.workspace();
         p.evaluate(&q, &mut ws, true).unwrap();
         let m = p.residual_dim();
+        let damp = move |i: usize, aii: f64| lambda * (1.0 + aii + 0.01 * i as f64);
         let mut sparse = NormalEquations::with_structure(n, m, ws.structure());
         let mut dense = NormalEquations::with_residuals(n, 0);
         for ne in [&mut sparse, &mut dense] {
             ne.assemble(&ws);
             ne.update_active_set(&q, p.bounds());
             ne.solve_in_box(&q, p.bounds(), |ne| {
-                ne.solve(|_, _| lambda, 1e-14);
+                ne.solve(damp, 1e-14);
             });
+        }
+        let (a, g, s) = (&sparse.a, &sparse.g, &sparse.step);
+        let (lo, hi) = (p.bounds().lower(), p.bounds().upper());
+        let scale = 1e-7 * (1.0 + a.amax() * s.amax() + g.amax());
+        for i in 0..n {
+            let t = q[i] + s[i];
+            prop_assert!(t >= lo[i] - 1e-12 && t <= hi[i] + 1e-12, "dof {i}: {t} outside [{}, {}]", lo[i], hi[i]);
+            if sparse.active[i] {
+                prop_assert_eq!(s[i], 0.0);
+            } else if (t - lo[i]).abs() > 1e-12 && (t - hi[i]).abs() > 1e-12 {
+                let grad = (0..n).map(|k| a[(i, k)] * s[k]).sum::<f64>() + damp(i, a[(i, i)]) * s[i] + g[i];
+                prop_assert!(grad.abs() <= scale, "dof {i}: model gradient {grad} (λ {lambda}, reordered {})", sparse.reorders());
+            }
+        }
+        if lambda == 0.0 {
+            return Ok(());
         }
         let d = (&sparse.step - &dense.step).amax();
         prop_assert!(d <= 1e-9 * (1.0 + dense.step.amax()), "box steps differ by {d} (n {n}, reordered {})", sparse.reorders());
         // `solve` alone with the active set, against the reduced system by nalgebra.
-        sparse.solve(|_, _| lambda, 1e-14);
+        sparse.solve(damp, 1e-14);
         let free: Vec<usize> = (0..n).filter(|&i| !sparse.active[i]).collect();
         let k = free.len();
         if k > 0 {
-            let a = DMatrix::from_fn(k, k, |r, c| sparse.a[(free[r], free[c])] + if r == c { lambda } else { 0.0 });
+            let a = &sparse.a;
+            let red = DMatrix::from_fn(k, k, |r, c| a[(free[r], free[c])] + if r == c { damp(free[r], a[(free[r], free[r])]) } else { 0.0 });
             let b = DVector::from_fn(k, |r, _| -sparse.g[free[r]]);
-            let reference = a.cholesky().expect("SPD: λ > 0").solve(&b);
+            let reference = red.cholesky().expect("SPD: λ > 0").solve(&b);
             for (r, &i) in free.iter().enumerate() {
                 let e = (sparse.step[i] - reference[r]).abs();
                 prop_assert!(e <= 1e-9 * (1.0 + reference.amax()), "dof {i}: {} against {}", sparse.step[i], reference[r]);
@@ -175,7 +197,7 @@ proptest! {
     fn steps_in_the_box_minimise_the_model_on_their_face(
         (rig, q) in rig_and_q(10),
         kinds in prop::collection::vec(0u8..6, 1..4),
-        widths in prop::collection::vec((0.0f64..0.3, 0.0f64..0.3), 10),
+        widths in prop::collection::vec((prop_oneof![Just(0.0), 0.0f64..0.3], prop_oneof![Just(0.0), 0.0f64..0.3]), 10),
         lambda in 1e-6f64..1.0,
     ) {
         let n = rig.dof();
@@ -304,19 +326,31 @@ proptest! {
 
 /// A workspace made for another block layout of the same shape is refused, not misread: the
 /// solvers' scratch is reused across problems, and the structure decides how `JᵀJ` is formed.
-/// The built-in humanoid's hand goals share the spine: the factorisation reorders (so the
-/// test above meets such trees), as docs/design.md ("Sparse normal equations") derives.
+/// The built-in humanoid's hand goals share the spine: the factorisation reorders (a layout the
+/// random trees above meet in about a tenth of their cases), and its damped step, with a
+/// damping that differs per parameter, equals the dense factorisation's.
 #[test]
 fn a_shared_trunk_is_factorised_last() {
     let rig = kinetik_core::rigs::humanoid();
+    let n = rig.dof();
     let mut p = Problem::new(rig.clone());
+    let q: Vec<f64> = rig.mid_pose().iter().enumerate().map(|(i, x)| x + 0.05 * (i as f64).sin()).collect();
     for name in &kinetik_core::rigs::HUMANOID_EFFECTORS[..4] {
         let link = rig.link_id(name).unwrap();
         p.add_goal(Goal::pose(link, link_pose(&rig, link, &rig.mid_pose()).unwrap())).unwrap();
     }
-    let ws = p.workspace();
-    let ne = NormalEquations::with_structure(rig.dof(), p.residual_dim(), ws.structure());
-    assert!(ne.uses_column_blocks() && ne.reorders());
+    let mut ws = p.workspace();
+    p.evaluate(&q, &mut ws, true).unwrap();
+    let damp = |i: usize, aii: f64| 0.1 * (1.0 + aii + 0.01 * i as f64);
+    let mut sparse = NormalEquations::with_structure(n, p.residual_dim(), ws.structure());
+    assert!(sparse.uses_column_blocks() && sparse.reorders());
+    let mut dense = NormalEquations::with_residuals(n, 0);
+    for ne in [&mut sparse, &mut dense] {
+        ne.assemble(&ws);
+        ne.solve(damp, 1e-14);
+    }
+    let d = (&sparse.step - &dense.step).amax();
+    assert!(d <= 1e-10 * (1.0 + dense.step.amax()), "steps differ by {d}");
 }
 
 #[test]
