@@ -196,3 +196,92 @@ fn an_attempt_beyond_rescue_is_given_up_only_while_restarts_remain() {
         assert!(r.succeeded(tol.position_tolerance, tol.rotation_tolerance) && r.q[1] > 0.0, "{kind:?}: {}", r.brief());
     }
 }
+
+/// A required term with slack 1 everywhere and a constant residual: zero (it never binds, and
+/// says so through `Term::inactive_above` at `inactive_above`, or leaves the driver to
+/// evaluate it), or not zero with `inactive_above` above the slack, so that a driver that took
+/// the term's share of the cost as zero there would report the wrong cost.
+#[derive(Debug)]
+struct Constant {
+    inactive_above: Option<f64>,
+    residual: f64,
+}
+
+impl Term for Constant {
+    fn label(&self) -> &str {
+        "constant"
+    }
+    fn dim(&self) -> usize {
+        1
+    }
+    fn uses_kinematics(&self) -> bool {
+        false
+    }
+    fn required(&self) -> bool {
+        true
+    }
+    fn slack(&self, _: &EvalContext<'_>) -> Option<Slack> {
+        Some(Slack { value: 1.0, at: 3 })
+    }
+    fn inactive_above(&self) -> Option<f64> {
+        self.inactive_above
+    }
+    fn evaluate(&self, _: &EvalContext<'_>, r: &mut [f64], _: Option<&mut DMatrixViewMut<'_, f64>>) {
+        r[0] = self.residual;
+    }
+}
+
+/// A requirement that holds everywhere must not change the solve (the reference is the same
+/// solve without it): the driver's goals-only stage is then the whole attempt, so every target
+/// takes the same attempts, iterations and solution, and the report's costs are the whole
+/// problem's, evaluated afresh. Regression: an attempt abandoned in the goals-only stage used to
+/// go on with the whole problem before its restart (on the collision test arm with a far
+/// obstacle, 88 of 300 targets took other paths and 44 % more iterations).
+#[test]
+fn a_requirement_that_never_binds_changes_nothing() {
+    use kinetik::sampling::{SplitMix64, sample_within};
+    let rig = rigs::ur5();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut rng = SplitMix64::new(2027);
+    let mut q = vec![0.0; rig.dof()];
+    let bounds = Problem::new(rig.clone()).bounds().clone();
+    let targets: Vec<_> = (0..200)
+        .map(|_| {
+            sample_within(&bounds, &mut rng, &mut q);
+            kinetik::kinematics::link_pose(&rig, tip, &q).unwrap()
+        })
+        .collect();
+    let q0 = rig.zero_pose();
+    // (inactive_above, residual, whether the solve must equal the one without the term)
+    for (inactive_above, residual, same) in [(Some(0.5), 0.0, true), (None, 0.0, true), (Some(2.0), 0.3, false)] {
+        let mut plain = Problem::new(rig.clone());
+        let g = plain.add_goal(Goal::pose(tip, targets[0])).unwrap();
+        let mut with = Problem::new(rig.clone());
+        assert_eq!(with.add_goal(Goal::pose(tip, targets[0])).unwrap(), g);
+        with.add_term(Constant { inactive_above, residual }).unwrap();
+        let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
+        let (mut a, mut b) = (SolveReport::default(), SolveReport::default());
+        let (mut restarted, mut ws) = (0, with.workspace());
+        let case = format!("inactive above {inactive_above:?}, residual {residual}");
+        for t in &targets {
+            plain.set_goal_target(g, *t).unwrap();
+            with.set_goal_target(g, *t).unwrap();
+            s.solve_into(&plain, &q0, &mut a).unwrap();
+            s.solve_into(&with, &q0, &mut b).unwrap();
+            restarted += usize::from(a.restarts > 0);
+            if same {
+                assert_eq!((a.restarts, a.iterations), (b.restarts, b.iterations), "{case}, {t:?}");
+                assert!(a.q.iter().zip(&b.q).all(|(x, y)| (x - y).abs() < 1e-9), "{case}: {:?} vs {:?}", a.q, b.q);
+                assert_eq!(a.termination, b.termination, "{case}");
+            }
+            let c = b.constraint.expect("the slack is reported");
+            assert_eq!((c.block, c.value, c.at), (1, 1.0, 3), "{case}");
+            let f = with.evaluate_unchecked(&b.q, &mut ws, false);
+            assert!((b.final_cost - f).abs() <= 1e-12 * (1.0 + f), "{case}: final {} vs {f}", b.final_cost);
+            let f0 = with.evaluate_unchecked(&q0, &mut ws, false);
+            assert!((b.initial_cost - f0).abs() <= 1e-12 * (1.0 + f0), "{case}: initial {} vs {f0}", b.initial_cost);
+        }
+        // The set exercises the restart path, where the two used to part.
+        assert!(restarted >= 20, "{case}: only {restarted} of 200 targets restarted");
+    }
+}

@@ -104,6 +104,11 @@ impl Term for ClearanceTerm {
         Some(-RESCUE_DEPTH)
     }
 
+    /// Rows come only from pairs closer than the margin.
+    fn inactive_above(&self) -> Option<f64> {
+        Some(self.margin)
+    }
+
     fn constraints_hold(&self, ctx: &EvalContext<'_>) -> bool {
         !self.model.overlaps(ctx.kinematics)
     }

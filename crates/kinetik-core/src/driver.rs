@@ -229,46 +229,86 @@ pub fn drive<M: Method + ?Sized>(
     // problem would not move it out (the term's rescue limit): with restarts left, another
     // start is cheaper.
     let mut hopeless = false;
+    // The required terms where the goals-only stage left the goals met, each term's slack
+    // computed once there: the goal test, the rescue test and the report's slack all read it
+    // (each used to search the pairs again), and where every term is inactive the stage's own
+    // cost is the whole problem's.
+    let mut at_stage_end = None;
+    let mut stage_cost = f64::NAN;
+    // Set when the goals-only stage was abandoned (or ran out of time): the attempt ends
+    // there, as it would without the required terms; the whole problem from a point heading
+    // for a local minimum of the goals only delayed the restart.
+    let mut stage_end = None;
     if !goals_met && problem.has_required_terms() && method.honours_goals_only() {
         report.q.clear();
         report.q.extend_from_slice(method.q());
         // The whole cost at θ₀, for the report (the frames it computes are θ₀'s, as before).
-        initial = Some(problem.evaluate_unchecked(&report.q, method.workspace_mut(), false));
-        counted.residuals += 1;
+        // A later attempt's is not computed: the restart path reports the first attempt's.
+        initial = Some(if attempt.repeat {
+            f64::NAN
+        } else {
+            counted.residuals += 1;
+            problem.evaluate_unchecked(&report.q, method.workspace_mut(), false)
+        });
         counted.mask = Mask::WithoutRequired;
         let free_met = stop.goals_within(problem, &method.workspace().kinematics);
         let fs = method.start_cost(&mut counted, !free_met);
+        stage_cost = fs;
         if fs.is_finite() && fs > options.cost_tolerance && !free_met {
             let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
             let history = options.record_history.then_some(&mut report.history);
             let mut driven =
                 Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem, required: false };
-            let (t, it, _) = iterate(&mut driven, fs, 0, &stop, &mut stagnation, history);
+            let (t, it, f_end) = iterate(&mut driven, fs, 0, &stop, &mut stagnation, history);
             done = it;
             if t == Termination::NumericalFailure {
                 restart_at(method, q0, problem);
+                stage_cost = f64::NAN;
             } else {
                 restart_here(method, &mut report.q, problem);
+                stage_cost = f_end;
+                if matches!(t, Termination::Abandoned | Termination::TimeBudget) {
+                    stage_end = Some(t);
+                }
             }
         }
         counted.mask = Mask::All;
         let k = &method.workspace().kinematics;
-        hopeless = attempt.abandon.is_some() && stop.goals_within(problem, k) && problem.beyond_rescue(method.q(), k);
+        if stop.goals_within(problem, k) {
+            let state = problem.required_state(method.q(), k);
+            hopeless = attempt.abandon.is_some() && state.beyond_rescue;
+            at_stage_end = Some(state);
+        }
     }
-    let goals_met = stop.goals_met(problem, method.q(), &method.workspace().kinematics);
-    let f0 = method.start_cost(&mut counted, !goals_met && !hopeless);
+    let goals_met = match &at_stage_end {
+        Some(state) => state.hold,
+        None => stop.goals_met(problem, method.q(), &method.workspace().kinematics),
+    };
+    // An attempt that ends where the stage did needs f there for its report only.
+    let ends_here = goals_met || hopeless || stage_end.is_some();
+    let f0 = match &at_stage_end {
+        Some(state) if ends_here && state.inactive && stage_cost.is_finite() => stage_cost,
+        _ => method.start_cost(&mut counted, !ends_here),
+    };
     report.initial_cost = initial.unwrap_or(f0);
+    let mut moved = false;
     let (mut termination, mut iterations, mut f) = if !f0.is_finite() {
         (Termination::NumericalFailure, done, f0)
+    } else if goals_met && done > 0 {
+        // The goals-only stage ended on its goal test, as the attempt would without them.
+        (Termination::GoalTolerance, done, f0)
     } else if f0 <= options.cost_tolerance {
         (Termination::CostTolerance, done, f0)
     } else if goals_met {
         (Termination::GoalTolerance, done, f0)
     } else if hopeless {
         (Termination::Abandoned, done, f0)
+    } else if let Some(t) = stage_end {
+        (t, done, f0)
     } else if done >= options.max_iterations {
         (Termination::MaxIterations, done, f0)
     } else {
+        moved = true;
         let mut stagnation = Stagnation::for_attempt(attempt.abandon.as_ref(), method.stagnation());
         let history = options.record_history.then_some(&mut report.history);
         let mut driven = Driven { method: &mut *method, counted: &mut counted, stop: &stop, problem, required: true };
@@ -280,12 +320,14 @@ pub fn drive<M: Method + ?Sized>(
     // secondary terms have still chosen where on the goals' solution set the solve lands.
     let goal_stage = options.goal_tolerance.is_some()
         && !hopeless
+        && stage_end.is_none()
         && method.honours_goals_only()
         && problem.goal_count() < problem.block_count()
         && iterations < options.max_iterations
         && !matches!(termination, Termination::GoalTolerance | Termination::NumericalFailure | Termination::TimeBudget)
         && !stop.goals_met(problem, method.q(), &method.workspace().kinematics);
     if goal_stage {
+        moved = true;
         restart_here(method, &mut report.q, problem);
         counted.mask = Mask::GoalsAndRequired;
         let f1 = method.start_cost(&mut counted, true);
@@ -332,7 +374,12 @@ pub fn drive<M: Method + ?Sized>(
     report.iterations = iterations;
     report.residual_evaluations = counted.residual_evaluations();
     report.jacobian_evaluations = counted.jacobian_evaluations();
-    report.finish_evaluated(problem, method.q(), f, method.workspace(), attempt.started);
+    match at_stage_end {
+        Some(state) if !moved => {
+            report.finish_with_slack(method.q(), f, problem, method.workspace(), state.slack, attempt.started)
+        }
+        _ => report.finish_evaluated(problem, method.q(), f, method.workspace(), attempt.started),
+    }
     method.end(problem);
     Ok(())
 }

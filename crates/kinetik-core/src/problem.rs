@@ -627,6 +627,32 @@ impl Problem {
         best
     }
 
+    /// The required terms at `q` (frames `k`) in one pass, each term's slack computed once:
+    /// what [`slack`](Self::slack), [`beyond_rescue`](Self::beyond_rescue) and
+    /// [`constraints_hold`](Self::constraints_hold) would say, and whether every required term
+    /// is [inactive](Term::inactive_above) there. The driver's end of a goals-only stage asks
+    /// all of them at the same point.
+    pub(crate) fn required_state(&self, q: &[f64], k: &Kinematics) -> RequiredState {
+        let ctx = EvalContext { rig: &self.rig, q, kinematics: k };
+        let mut state = RequiredState { slack: None, beyond_rescue: false, hold: true, inactive: true };
+        for &b in &self.required {
+            let t = self.block_term(&self.blocks[b]);
+            let Some(s) = t.slack(&ctx) else {
+                state.inactive = false;
+                continue;
+            };
+            let below = |m: &Slack| !m.value.is_nan() && (s.value.is_nan() || s.value < m.value);
+            if state.slack.as_ref().is_none_or(|(_, m)| below(m)) {
+                state.slack = Some((b, s));
+            }
+            // NaN is violated, beyond rescue and never inactive.
+            state.hold &= s.value >= 0.0;
+            state.beyond_rescue |= t.rescue_limit().is_some_and(|limit| s.value.is_nan() || s.value < limit);
+            state.inactive &= t.inactive_above().is_some_and(|x| s.value >= x);
+        }
+        state
+    }
+
     /// Whether some required term's slack at `q` (frames `k`) is below its
     /// [rescue limit](Term::rescue_limit) (or NaN); `false` if none has a limit.
     pub fn beyond_rescue(&self, q: &[f64], k: &Kinematics) -> bool {
@@ -651,4 +677,17 @@ impl Problem {
             out.push(g.error_of(&g.tool_frame(k.frame(g.link()))));
         }
     }
+}
+
+/// The required terms at one point ([`Problem::required_state`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RequiredState {
+    /// The smallest slack and its block ([`Problem::slack`]).
+    pub slack: Option<(usize, Slack)>,
+    /// Some term's slack is below its rescue limit ([`Problem::beyond_rescue`]).
+    pub beyond_rescue: bool,
+    /// Every term's slack is ≥ 0 ([`Problem::constraints_hold`]).
+    pub hold: bool,
+    /// Every term's slack is at or above its [`Term::inactive_above`]: their residuals are zero.
+    pub inactive: bool,
 }

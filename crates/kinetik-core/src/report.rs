@@ -288,6 +288,26 @@ impl SolveReport {
         self.elapsed = started.elapsed();
     }
 
+    /// [`finish_evaluated`](Self::finish_evaluated) with the required terms' smallest slack at
+    /// `q` already known (`slack`, as [`Problem::slack`] gives it), so it is not searched for
+    /// again.
+    pub(crate) fn finish_with_slack(
+        &mut self,
+        q: &[f64],
+        f: f64,
+        problem: &Problem,
+        ws: &Workspace,
+        slack: Option<(usize, crate::terms::Slack)>,
+        started: Instant,
+    ) {
+        self.q.clear();
+        self.q.extend_from_slice(q);
+        self.final_cost = f;
+        problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
+        self.constraint = slack.map(|(block, s)| ConstraintSlack { block, value: s.value, at: s.at });
+        self.elapsed = started.elapsed();
+    }
+
     /// [`finish`](Self::finish), but never with a point worse than `start` (the clamped start,
     /// whose cost is `initial_cost`): if `q` costs more, the report returns `start` and says
     /// [`Termination::Stalled`]. For backends whose own iterate is clamped into the bounds after

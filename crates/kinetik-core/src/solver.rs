@@ -86,7 +86,8 @@ pub struct Attempt {
     pub abandon: Option<Abandon>,
     /// A later attempt of the same solve: the same problem and options as the attempt before,
     /// on the same solver, so the option and shape checks that attempt made are not repeated
-    /// (θ₀ is still checked).
+    /// (θ₀ is still checked). With [required](crate::Term::required) terms, such an attempt's
+    /// report leaves `initial_cost` NaN (the restart path reports the first attempt's).
     pub repeat: bool,
 }
 

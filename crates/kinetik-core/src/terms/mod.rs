@@ -106,6 +106,14 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
     fn rescue_limit(&self) -> Option<f64> {
         None
     }
+    /// For a [required](Self::required) term: a slack at or above which every residual of the
+    /// term is zero (a clearance term: its margin). Where the driver has just found the slack
+    /// that high, it takes the term's share of the cost as zero instead of evaluating the term
+    /// again. A term that says `Some(s)` must write only zeros wherever its slack is ≥ s.
+    /// Default `None`: always evaluate.
+    fn inactive_above(&self) -> Option<f64> {
+        None
+    }
 
     /// Whether the constraints hold at the point of `ctx`: [`slack`](Self::slack) ≥ 0 (or
     /// none). The driver's goal test calls it at every iteration that meets the goals; a term
