@@ -198,7 +198,8 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
             output::check("--plot", &args.plot.join(format!("{}.{ext}", case.name)), &inputs)?;
         }
     }
-    let restarts = RestartOptions { max_restarts: args.restarts, ..Default::default() };
+    let max_restarts = crate::collide::restarts(args.restarts, args.collision.enabled());
+    let restarts = RestartOptions { max_restarts, ..Default::default() };
     let total = cases.len() * kinds.len() * (args.count + args.count.min(PLOT_TARGETS));
     let progress = Progress::new(total as u64);
     let mut all = Vec::new();
@@ -214,7 +215,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
         "{} targets per rig (seed {}), from the zero pose, library defaults, {} restarts; success: errors < 1e-4 m and 1e-3 rad, within limits{}",
         args.count,
         args.seed,
-        args.restarts,
+        max_restarts,
         if args.collision.enabled() { ", no overlap (margin-clear targets)" } else { "" }
     );
     crate::say!(

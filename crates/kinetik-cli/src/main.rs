@@ -227,10 +227,11 @@ pub(crate) struct SolveArgs {
     /// previous row's solution), or a CSV file with columns q0..q{n-1} (one row, or one per target).
     #[arg(long, default_value = "zero")]
     pub(crate) init: String,
-    /// Restarts when a solve misses the tolerances (0: none). Each target stops at the first
-    /// attempt that meets them; the starts spread out from the initial guess (see README).
-    #[arg(long, default_value_t = kinetik::DEFAULT_MAX_RESTARTS)]
-    pub(crate) restarts: usize,
+    /// Restarts when a solve misses the tolerances (0: none; default 50, or 100 with
+    /// --obstacles or --self-collision). Each target stops at the first attempt that meets
+    /// them; the starts spread out from the initial guess (see README).
+    #[arg(long)]
+    pub(crate) restarts: Option<usize>,
     /// Seed of the restart sampler (the same input gives the same output, on any --threads).
     #[arg(long, default_value_t = 0)]
     pub(crate) seed: u64,
@@ -293,9 +294,10 @@ pub(crate) struct CompareArgs {
     /// Seed of the targets.
     #[arg(long, default_value_t = 2026)]
     pub(crate) seed: u64,
-    /// Restarts per solve (default: the library's); every other setting is the library's default.
-    #[arg(long, default_value_t = kinetik::DEFAULT_MAX_RESTARTS)]
-    pub(crate) restarts: usize,
+    /// Restarts per solve (default: the library's, 50, or 100 with --obstacles or
+    /// --self-collision); every other setting is the library's default.
+    #[arg(long)]
+    pub(crate) restarts: Option<usize>,
     /// Folder for the convergence plots (SVG and PNG).
     #[arg(long, default_value = "kinetik-compare")]
     pub(crate) plot: PathBuf,

@@ -355,7 +355,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     };
     let tracking = matches!(start, Init::Previous(_));
     let restarts = RestartOptions {
-        max_restarts: a.restarts,
+        max_restarts: collide::restarts(a.restarts, collision.is_some()),
         seed: a.seed,
         position_tolerance: a.pos_tol,
         rotation_tolerance: a.rot_tol,

@@ -46,7 +46,10 @@ pub use numeric::{LENGTH_LIMIT, MAX_DOF};
 pub use options::{GoalTolerance, SolverOptions, nonneg, positive};
 pub use problem::{Bounds, ColumnBlock, GoalId, Mask, Problem, RowStructure, TermId, Workspace};
 pub use report::{ConstraintSlack, IterationRecord, SolveReport, Termination};
-pub use restarts::{DEFAULT_MAX_RESTARTS, RestartOptions, RestartOrder, Restarting, Stagnation, StagnationRule};
+pub use restarts::{
+    DEFAULT_MAX_RESTARTS, DEFAULT_MAX_RESTARTS_REQUIRED, RestartOptions, RestartOrder, Restarting, Stagnation,
+    StagnationRule,
+};
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
 pub use solver::{Abandon, Attempt, Solver, initial_point};
 pub use terms::{

@@ -42,6 +42,12 @@ pub struct RestartOptions {
 /// The default cap on restarts per solve (docs/design.md, "Restarts", says how it was chosen).
 pub const DEFAULT_MAX_RESTARTS: usize = 50;
 
+/// The cap the CLI and the Python package default to when the problem has
+/// [required](crate::Term::required) terms (collision clearances): a pose in clutter has few
+/// free IK branches, so a hard target needs more starts, and an attempt whose goals-only stage
+/// stagnates or collides deeply ends at once (docs/collision.md, "Speed", has the measurements).
+pub const DEFAULT_MAX_RESTARTS_REQUIRED: usize = 100;
+
 /// Where restarts start from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]

@@ -2,7 +2,7 @@
 //! kinematics and batch IK on numpy arrays with the GIL released, and a frame-by-frame tracker.
 //!
 //! The solve path is the `kinetik solve` command's, option for option (the library's defaults:
-//! LM, 50 seeded restarts, a goal tolerance a tenth of the success tolerances; tracking with
+//! LM, 50 seeded restarts (100 with collision checking), a goal tolerance a tenth of the success tolerances; tracking with
 //! `init="previous"` adds eq. 23, the pull towards the middle of the limits and a settled first
 //! row; collision checking adds the clearance term and needs its constraint for success), so the
 //! same input gives the same output as the CLI. See `docs/python.md`.
@@ -758,8 +758,14 @@ impl Robot {
             return Err(err("init=\"previous\" warm-starts each row from the one before: use threads=1"));
         }
         let tracking = matches!(init, Init::Previous);
+        let collision = self.collision_model(py, obstacles.as_ref(), self_collision)?.map(|m| (m, margin));
+        let checking = collision.is_some();
         let restart_options = RestartOptions {
-            max_restarts: restarts.unwrap_or(kinetik::DEFAULT_MAX_RESTARTS),
+            max_restarts: restarts.unwrap_or(if checking {
+                kinetik::DEFAULT_MAX_RESTARTS_REQUIRED
+            } else {
+                kinetik::DEFAULT_MAX_RESTARTS
+            }),
             seed: seed.unwrap_or(0),
             position_tolerance: pos_tol,
             rotation_tolerance: rot_tol,
@@ -774,7 +780,6 @@ impl Robot {
             }),
             restarts: restart_options,
         };
-        let collision = self.collision_model(py, obstacles.as_ref(), self_collision)?.map(|m| (m, margin));
         let job = Job {
             rig: self.rig.clone(),
             tips: self.tips.iter().map(|t| t.1).collect(),

@@ -110,7 +110,8 @@ class Robot:
         (m, 3 x tips) for ``goal="position"``. ``init``: "zero" (default), "mid", "previous" or an
         array (dof,) or (m, dof). With ``obstacles`` or ``self_collision=True`` (URDF robots),
         as ``kinetik solve --obstacles/--self-collision --margin``: the clearance term keeps
-        ``margin`` (m), success also needs no overlap, and ``Solution.min_dist`` is set."""
+        ``margin`` (m), success also needs no overlap, ``Solution.min_dist`` is set, and
+        ``restarts`` defaults to 100 instead of 50."""
     def distance(
         self, configs: ArrayLike, obstacles: Optional[Obstacles] = None, self_collision: bool = False
     ) -> Tuple[npt.NDArray[np.float64], List[Tuple[str, str]]]:
