@@ -1,8 +1,8 @@
 //! Real-robot descriptions (issue 14): per-solve time of LM on the Panda, UR5 and xArm7-like
 //! URDFs (fixed flange and tool frames included), from the zero pose, with the library's
 //! defaults and with the 100 restarts of the issue's comparison; and a warm tracking frame of
-//! the NAO-like and G1-like humanoid URDFs with four pose goals (a small step along a smooth
-//! path).
+//! the NAO-like and G1-like humanoid URDFs and the G1 with Dex3-1 hands (33 joints on the goal
+//! chains) with four pose goals (a small step along a smooth path).
 //!
 //! `cargo bench -p kinetik-benches --bench urdf`
 
@@ -13,7 +13,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use kinetik::Problem;
 use kinetik::kinematics::link_pose;
 use kinetik::{GoalId, RestartOptions, SolveReport, SolverConfig, SolverKind};
-use kinetik_benches::{g1_problem, nao_problem, urdf_arm_cases};
+use kinetik_benches::{g1_dex3_problem, g1_problem, nao_problem, urdf_arm_cases};
 
 fn arms(c: &mut Criterion) {
     let mut group = c.benchmark_group("urdf");
@@ -45,7 +45,8 @@ fn arms(c: &mut Criterion) {
 }
 
 fn humanoid_frame(c: &mut Criterion) {
-    for (name, problem) in [("nao-urdf", nao_problem()), ("g1-urdf", g1_problem())] {
+    for (name, problem) in [("nao-urdf", nao_problem()), ("g1-urdf", g1_problem()), ("g1-dex3-urdf", g1_dex3_problem())]
+    {
         tracker_frame(c, name, problem);
     }
 }

@@ -73,6 +73,17 @@ pub fn g1_problem() -> Problem {
     four_pose_problem("g1_like.urdf", "pelvis", ["left_hand_point", "right_hand_point", "left_sole", "right_sole"])
 }
 
+/// The G1-like humanoid with Unitree's Dex3-1 hands (43 DOF, 57 links) with pose goals on both
+/// index fingers' distal links and both soles: 33 joints on the goal chains, issue 14's humanoid
+/// size (the thumbs and middle fingers are off the chains).
+pub fn g1_dex3_problem() -> Problem {
+    four_pose_problem(
+        "g1_dex3_like.urdf",
+        "pelvis",
+        ["left_hand_index_1_link", "right_hand_index_1_link", "left_sole", "right_sole"],
+    )
+}
+
 fn four_pose_problem(file: &str, base: &str, tips: [&str; 4]) -> Problem {
     let urdf = kinetik::urdf::load_file(urdf_file(file), &Default::default()).expect("a test URDF");
     let rig = urdf.chains(base, &tips).expect("its chains");

@@ -82,8 +82,26 @@ fn three(s: &str) -> [f64; 3] {
 /// The JOINTS and ADDED rows of make_g1_like.py: lines `("name", "type", ...),` of eleven
 /// double-quoted fields.
 fn table() -> Vec<Row> {
-    let script = std::fs::read_to_string(data("make_g1_like.py")).unwrap();
-    let rows: Vec<Row> = script
+    let rows = rows_of("make_g1_like.py");
+    assert_eq!(rows.len(), 42, "38 source joints and 4 added ones, and no other line of that shape");
+    rows
+}
+
+/// The rows of make_g1_dex3_like.py's G1 with Dex3-1 hands: make_g1_like.py's, with the HANDS
+/// rows of make_g1_dex3_like.py in place of the two palm joints and added after them.
+fn dex3_table() -> Vec<Row> {
+    let hands = rows_of("make_g1_dex3_like.py");
+    assert_eq!(hands.len(), 16, "2 palm joints and 14 finger joints, and no other line of that shape");
+    let mut rows: Vec<Row> = table().into_iter().filter(|r| !hands.iter().any(|h| h.name == r.name)).collect();
+    assert_eq!(rows.len(), 40, "the two palm joints are replaced");
+    rows.extend(hands);
+    rows
+}
+
+/// Every line `("name", "type", ...),` of eleven double-quoted fields in a script next to the data.
+fn rows_of(file: &str) -> Vec<Row> {
+    let script = std::fs::read_to_string(data(file)).unwrap();
+    script
         .lines()
         .map(str::trim)
         .filter(|l| l.starts_with("(\"") && l.ends_with("),"))
@@ -102,9 +120,7 @@ fn table() -> Vec<Row> {
                 limits: if revolute { (f[7].parse().unwrap(), f[8].parse().unwrap()) } else { (0.0, 0.0) },
             }
         })
-        .collect();
-    assert_eq!(rows.len(), 42, "38 source joints and 4 added ones, and no other line of that shape");
-    rows
+        .collect()
 }
 
 /// Pose of `link` at the joint values `q` (by joint name), multiplied from `pelvis` down.
@@ -272,3 +288,63 @@ fn defaults_solve_the_g1_like_urdf_cold_from_the_zero_pose() {
 
 const TRIALS: usize = 300;
 const FLOOR: usize = 286;
+
+/// The goal frames of the 33-joint humanoid (g1_dex3_like.urdf): the index fingers' distal links
+/// and the soles.
+const DEX3_TIPS: [&str; 4] = ["left_hand_index_1_link", "right_hand_index_1_link", "left_sole", "right_sole"];
+
+fn dex3() -> Urdf {
+    load_file(data("g1_dex3_like.urdf"), &LoadOptions::default()).unwrap()
+}
+
+#[test]
+fn the_dex3_file_is_its_scripts_tables() {
+    let urdf = dex3();
+    let rows = dex3_table();
+    let mut names: Vec<&str> = urdf.joint_names().collect();
+    let mut want: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+    names.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(names, want);
+    let rig = urdf.whole_tree().unwrap();
+    assert_eq!((rig.dof(), rig.link_count()), (43, 57));
+    for (name, l) in rig.dof_names().zip(rig.limits()) {
+        let r = rows.iter().find(|r| r.name == name).unwrap();
+        assert_eq!((l.lower, l.upper), r.limits, "{name}");
+    }
+}
+
+/// Issue 14's humanoid has 33 joints on its four goal chains; so has this one: legs 6 + 6, waist
+/// 3, arms 7 + 7, index fingers 2 + 2. The thumbs and middle fingers are off the chains.
+#[test]
+fn the_dex3_goal_chains_hold_33_joints() {
+    let urdf = dex3();
+    for (tip, dof) in
+        [("left_sole", 6), ("right_sole", 6), ("left_hand_index_1_link", 12), ("right_hand_index_1_link", 12)]
+    {
+        assert_eq!(urdf.chain("pelvis", tip).unwrap().dof(), dof, "{tip}");
+    }
+    let rig = urdf.chains("pelvis", &DEX3_TIPS).unwrap();
+    assert_eq!(rig.dof(), 33);
+    for off in ["left_hand_thumb_2_link", "right_hand_middle_1_link", "d435_link"] {
+        assert!(rig.link_id(off).is_err(), "{off}");
+    }
+}
+
+#[test]
+fn kinetik_fk_matches_the_independent_reference_on_the_dex3_goal_frames() {
+    let rows = dex3_table();
+    let rig = dex3().chains("pelvis", &DEX3_TIPS).unwrap();
+    let mut rng = Rng::new(1403);
+    for k in 0..200 {
+        let q = if k == 0 { vec![0.0; rig.dof()] } else { config(&mut rng, &rig) };
+        let by_name = named(&rig, &q);
+        for tip in DEX3_TIPS {
+            let want = reference_pose(&rows, tip, &by_name);
+            let got = kinematics::link_pose(&rig, rig.link_id(tip).unwrap(), &q).unwrap().to_homogeneous();
+            let diff = (0..4).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| (got[(i, j)] - want[i][j]).abs());
+            let diff = diff.fold(0.0, f64::max);
+            assert!(diff < 1e-12, "configuration {k}, {tip}: {diff:e} off the reference");
+        }
+    }
+}
