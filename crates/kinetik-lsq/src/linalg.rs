@@ -165,8 +165,8 @@ pub fn cholesky_solve(a: &mut DMatrix<f64>, b: &mut DVector<f64>, rel_tol: f64) 
 }
 
 /// The envelope of a symmetric matrix: column j is zero above row `first[j]`. Also lists, for
-/// each column j, the later columns whose envelope reaches row j (the only ones step j of the
-/// factorisation updates), so the factorisation visits no column it leaves unchanged.
+/// each column j, the later columns whose envelope reaches row j (row j's entries right of the
+/// diagonal), so that forming a system within the envelope writes no entry outside it.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Envelope {
     first: Vec<usize>,
@@ -246,14 +246,16 @@ pub fn cholesky_solve_envelope(a: &mut DMatrix<f64>, b: &mut DVector<f64>, envel
     for j in 0..n {
         let fj = first[j];
         let (done, rest) = h.split_at_mut(j * n);
-        if !pivot(done, &mut rest[..n], fj, j, n, floor) {
-            return false;
+        let col = &mut rest[..n];
+        // Column j's W[k][j] for the envelope's rows k, top down (up-looking): A[k][j] less
+        // U[l][k] W[l][j] over the rows l both columns' envelopes hold.
+        for k in fj + 1..j {
+            let lo = first[k].max(fj);
+            let (head, tail) = col.split_at_mut(k);
+            tail[0] -= dot(&done[k * n + lo..k * n + k], &head[lo..k]);
         }
-        // W[j][i] for the columns whose envelope reaches row j; the others' stay 0.
-        for &i in &envelope.reach[envelope.start[j]..envelope.start[j + 1]] {
-            let lo = first[i].max(fj);
-            let (cj, ci) = rest.split_at_mut((i - j) * n);
-            ci[j] -= dot(&cj[lo..j], &ci[lo..j]);
+        if !pivot(done, col, fj, j, n, floor) {
+            return false;
         }
     }
     solve_factored_envelope(h, x, n, first);
