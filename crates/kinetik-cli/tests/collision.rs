@@ -311,3 +311,32 @@ fn scene_and_geometry_sizes_are_capped() {
     .to_vec();
     fails(&args, &["big.urdf", "1001 <collision> elements", "1000"]);
 }
+
+/// With collision flags the restart cap defaults to `DEFAULT_MAX_RESTARTS_REQUIRED` (100), the
+/// measured cap for cluttered scenes (docs/collision.md, "Speed"); without them to the library's
+/// 50; `--restarts` overrides both. `compare` prints the cap it ran with.
+#[test]
+fn the_restart_cap_is_larger_with_collision_flags() {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("scene.csv"), scene()).unwrap();
+    let plots = s(&d.path().join("plots"));
+    let a = arm();
+    let urdf = s(&a.join("arm.urdf"));
+    let run = |extra: &[&str]| {
+        let mut args: Vec<String> = ["compare", "--urdf", &urdf, "--tip", "tool0", "--count", "2", "--solvers", "lm"]
+            .iter()
+            .map(|x| x.to_string())
+            .collect();
+        args.extend(["--plot".to_string(), plots.clone()]);
+        args.extend(extra.iter().map(|x| x.to_string()));
+        kinetik_ok(&args)
+    };
+    let scene = s(&d.path().join("scene.csv"));
+    let package = s(&a);
+    let with = ["--package-path", package.as_str(), "--obstacles", scene.as_str()];
+    assert!(run(&with).contains(", 100 restarts;"), "{}", run(&with));
+    assert!(run(&[]).contains(", 50 restarts;"));
+    let mut seven = with.to_vec();
+    seven.extend(["--restarts", "7"]);
+    assert!(run(&seven).contains(", 7 restarts;"));
+}
