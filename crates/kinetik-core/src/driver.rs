@@ -239,7 +239,7 @@ pub fn drive<M: Method + ?Sized>(
     // there, as it would without the required terms; the whole problem from a point heading
     // for a local minimum of the goals only delayed the restart.
     let mut stage_end = None;
-    if !goals_met && problem.has_required_terms() && method.honours_goals_only() {
+    if !goals_met && !attempt.resume && problem.has_required_terms() && method.honours_goals_only() {
         report.q.clear();
         report.q.extend_from_slice(method.q());
         // The whole cost at θ₀, for the report (the frames it computes are θ₀'s, as before).

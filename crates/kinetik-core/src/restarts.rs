@@ -301,6 +301,7 @@ impl<S: Solver> Solver for Restarting<S> {
         let attempt = |remaining: bool, repeat: bool| Attempt {
             started,
             repeat,
+            resume: false,
             abandon: remaining.then_some(Abandon {
                 rule: restarts.stagnation,
                 floor: restarts.position_tolerance * restarts.position_tolerance,
@@ -357,7 +358,7 @@ impl<S: Solver> Solver for Restarting<S> {
             used += 1;
             q_start.copy_from_slice(tops.q(k));
             k += 1;
-            self.inner.solve_attempt(problem, q_start, scratch, &attempt(false, true))?;
+            self.inner.solve_attempt(problem, q_start, scratch, &Attempt { resume: true, ..attempt(false, true) })?;
             iters += scratch.iterations;
             res_evals += scratch.residual_evaluations;
             jac_evals += scratch.jacobian_evaluations;

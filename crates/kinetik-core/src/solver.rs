@@ -89,12 +89,17 @@ pub struct Attempt {
     /// (θ₀ is still checked). With [required](crate::Term::required) terms, such an attempt's
     /// report leaves `initial_cost` NaN (the restart path reports the first attempt's).
     pub repeat: bool,
+    /// The attempt resumes an abandoned one from the point where it stopped (the restart path's
+    /// kept-back restarts): it runs the whole problem from there, without the goals-only stage
+    /// of a problem with [required](crate::Term::required) terms, which that attempt already
+    /// ran.
+    pub resume: bool,
 }
 
 impl Attempt {
     /// A single attempt starting now, run to the end.
     pub fn single() -> Self {
-        Attempt { started: Instant::now(), abandon: None, repeat: false }
+        Attempt { started: Instant::now(), abandon: None, repeat: false, resume: false }
     }
 }
 
