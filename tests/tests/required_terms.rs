@@ -252,17 +252,30 @@ fn a_requirement_that_never_binds_changes_nothing() {
         })
         .collect();
     let q0 = rig.zero_pose();
-    // (inactive_above, residual, whether the solve must equal the one without the term)
-    for (inactive_above, residual, same) in [(Some(0.5), 0.0, true), (None, 0.0, true), (Some(2.0), 0.3, false)] {
+    // (inactive_above, residual, whether the solve must equal the one without the term, the
+    // weight of a pull towards the zero pose in both problems: a secondary term that can hold
+    // the goals off, so that the goal-priority stage runs)
+    let cases = [
+        (Some(0.5), 0.0, true, None),
+        (None, 0.0, true, None),
+        (Some(2.0), 0.3, false, None),
+        (Some(0.5), 0.0, true, Some(1e-3)),
+        (None, 0.0, true, Some(1.0)),
+    ];
+    for (inactive_above, residual, same, pull) in cases {
         let mut plain = Problem::new(rig.clone());
         let g = plain.add_goal(Goal::pose(tip, targets[0])).unwrap();
         let mut with = Problem::new(rig.clone());
         assert_eq!(with.add_goal(Goal::pose(tip, targets[0])).unwrap(), g);
-        with.add_term(Constant { inactive_above, residual }).unwrap();
+        if let Some(w) = pull {
+            plain.add_term(Regularization::toward(rig.zero_pose(), w)).unwrap();
+            with.add_term(Regularization::toward(rig.zero_pose(), w)).unwrap();
+        }
+        let block = with.add_term(Constant { inactive_above, residual }).unwrap();
         let mut s = SolverKind::Lm.build(&SolverConfig::default()).unwrap();
         let (mut a, mut b) = (SolveReport::default(), SolveReport::default());
         let (mut restarted, mut ws) = (0, with.workspace());
-        let case = format!("inactive above {inactive_above:?}, residual {residual}");
+        let case = format!("inactive above {inactive_above:?}, residual {residual}, pull {pull:?}");
         for t in &targets {
             plain.set_goal_target(g, *t).unwrap();
             with.set_goal_target(g, *t).unwrap();
@@ -275,7 +288,7 @@ fn a_requirement_that_never_binds_changes_nothing() {
                 assert_eq!(a.termination, b.termination, "{case}");
             }
             let c = b.constraint.expect("the slack is reported");
-            assert_eq!((c.block, c.value, c.at), (1, 1.0, 3), "{case}");
+            assert_eq!((c.block, c.value, c.at), (block.index(), 1.0, 3), "{case}");
             let f = with.evaluate_unchecked(&b.q, &mut ws, false);
             assert!((b.final_cost - f).abs() <= 1e-12 * (1.0 + f), "{case}: final {} vs {f}", b.final_cost);
             let f0 = with.evaluate_unchecked(&q0, &mut ws, false);

@@ -236,8 +236,9 @@ pub fn drive<M: Method + ?Sized>(
     let mut at_stage_end = None;
     let mut stage_cost = f64::NAN;
     // Set when the goals-only stage was abandoned (or ran out of time): the attempt ends
-    // there, as it would without the required terms; the whole problem from a point heading
-    // for a local minimum of the goals only delayed the restart.
+    // there, as it would without the required terms (an abandoned one after the goal-priority
+    // stage below, if secondary terms held the goals off); the whole problem from a point
+    // heading for a local minimum of the goals only delayed the restart.
     let mut stage_end = None;
     if !goals_met && !attempt.resume && problem.has_required_terms() && method.honours_goals_only() {
         report.q.clear();
@@ -320,9 +321,10 @@ pub fn drive<M: Method + ?Sized>(
     // secondary terms have still chosen where on the goals' solution set the solve lands.
     let goal_stage = options.goal_tolerance.is_some()
         && !hopeless
-        && stage_end.is_none()
         && method.honours_goals_only()
-        && problem.goal_count() < problem.block_count()
+        // Secondary terms besides the goals and the required terms (with none, the goals and
+        // required terms are the whole problem, which has run).
+        && problem.goal_count() + problem.required_count() < problem.block_count()
         && iterations < options.max_iterations
         && !matches!(termination, Termination::GoalTolerance | Termination::NumericalFailure | Termination::TimeBudget)
         && !stop.goals_met(problem, method.q(), &method.workspace().kinematics);

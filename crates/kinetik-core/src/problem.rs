@@ -606,6 +606,11 @@ impl Problem {
         self.goals.iter().all(|g| g.is_within_cos(&g.tool_frame(k.frame(g.link())), position, cos_half_rotation))
     }
 
+    /// How many [required](Term::required) terms the problem has.
+    pub(crate) fn required_count(&self) -> usize {
+        self.required.len()
+    }
+
     /// Whether the problem has [required](Term::required) terms (collision clearances).
     pub fn has_required_terms(&self) -> bool {
         !self.required.is_empty()

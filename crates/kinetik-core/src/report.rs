@@ -120,7 +120,8 @@ pub struct SolveReport {
     pub solver: &'static str,
     /// Why it stopped.
     pub termination: Termination,
-    /// f(θ₀) (after clamping θ₀ into the bounds).
+    /// f(θ₀) (after clamping θ₀ into the bounds). NaN in the report of a later attempt
+    /// ([`Attempt::repeat`](crate::Attempt::repeat)) with required terms; a solve's report has the first attempt's.
     pub initial_cost: f64,
     /// f(θ) at the returned θ.
     pub final_cost: f64,
