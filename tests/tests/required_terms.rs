@@ -298,3 +298,37 @@ fn a_requirement_that_never_binds_changes_nothing() {
         assert!(restarted >= 20, "{case}: only {restarted} of 200 targets restarted");
     }
 }
+
+/// `SolverOptions::record_initial_cost` off (the CLI's and Python's choice) skips the
+/// evaluation at θ₀ that only the report's `initial_cost` needs with required terms, and
+/// changes nothing else: the same point, termination, iterations and costs, one residual
+/// evaluation fewer, and `initial_cost` NaN instead of f(θ₀).
+#[test]
+fn skipping_the_initial_cost_changes_nothing_else() {
+    let [up, down] = elbow_solutions();
+    let p = problem(true, true);
+    let mut ws = p.workspace();
+    let mut skipped = 0;
+    for q0 in [down.to_vec(), vec![0.0, 0.0], vec![0.3, -1.0], up.to_vec()] {
+        let restarts = RestartOptions::default();
+        let on = SolverKind::Lm.options_for(&restarts);
+        let off = kinetik::SolverOptions { record_initial_cost: false, ..on.clone() };
+        let mut a = SolverKind::Lm.build(&SolverConfig { options: Some(on), restarts: restarts.clone() }).unwrap();
+        let mut b = SolverKind::Lm.build(&SolverConfig { options: Some(off), restarts }).unwrap();
+        let (ra, rb) = (a.solve(&p, &q0).unwrap(), b.solve(&p, &q0).unwrap());
+        assert_eq!(
+            (&ra.q, ra.termination, ra.iterations, ra.restarts),
+            (&rb.q, rb.termination, rb.iterations, rb.restarts)
+        );
+        assert_eq!((ra.final_cost, ra.constraint), (rb.final_cost, rb.constraint));
+        let f0 = p.evaluate_unchecked(&q0, &mut ws, false);
+        assert_eq!(ra.initial_cost, f0, "{q0:?}");
+        if ra.goals_met(1e-5, 1e-4) && ra.iterations == 0 {
+            continue; // a start that meets the goals runs no first stage
+        }
+        assert!(rb.initial_cost.is_nan(), "{q0:?}: {}", rb.initial_cost);
+        assert_eq!(ra.residual_evaluations, rb.residual_evaluations + 1, "{q0:?}");
+        skipped += 1;
+    }
+    assert!(skipped >= 3, "only {skipped} starts ran the first stage");
+}

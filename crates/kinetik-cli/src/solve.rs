@@ -367,7 +367,13 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     // The library's defaults for this kind (a goal tolerance a tenth of the success
     // tolerances), with the caps given here.
     let config = SolverConfig {
-        options: Some(SolverOptions { max_iterations: a.max_iters, time_budget, ..kind.options_for(&restarts) }),
+        // The output has no initial cost: not computing it saves a clearance search per solve.
+        options: Some(SolverOptions {
+            max_iterations: a.max_iters,
+            time_budget,
+            record_initial_cost: false,
+            ..kind.options_for(&restarts)
+        }),
         restarts,
     };
     let goal = |tip: kinetik::LinkId, t: &Isometry3<f64>| match a.goal {

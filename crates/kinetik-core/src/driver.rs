@@ -245,7 +245,7 @@ pub fn drive<M: Method + ?Sized>(
         report.q.extend_from_slice(method.q());
         // The whole cost at θ₀, for the report (the frames it computes are θ₀'s, as before).
         // A later attempt's is not computed: the restart path reports the first attempt's.
-        initial = Some(if attempt.repeat {
+        initial = Some(if attempt.repeat || !options.record_initial_cost {
             f64::NAN
         } else {
             counted.residuals += 1;

@@ -44,6 +44,12 @@ pub struct SolverOptions {
     /// (regularisation, priors) still says. Default none: converge fully. Frame-to-frame
     /// tracking uses it so that a frame costs one or two steps.
     pub goal_tolerance: Option<GoalTolerance>,
+    /// Compute the report's `initial_cost` where it takes an evaluation of its own: with
+    /// [required](crate::Term::required) terms, whose first stage runs without them, f(θ₀)
+    /// means a clearance search at θ₀ that nothing else needs. Default on; off, that
+    /// `initial_cost` is NaN. The CLI and the Python bindings, which show no initial cost,
+    /// turn it off.
+    pub record_initial_cost: bool,
 }
 
 /// Goal errors below which a solve may stop ([`SolverOptions::goal_tolerance`]).
@@ -66,6 +72,7 @@ impl Default for SolverOptions {
             time_budget: None,
             record_history: false,
             goal_tolerance: None,
+            record_initial_cost: true,
         }
     }
 }

@@ -120,8 +120,10 @@ pub struct SolveReport {
     pub solver: &'static str,
     /// Why it stopped.
     pub termination: Termination,
-    /// f(θ₀) (after clamping θ₀ into the bounds). NaN in the report of a later attempt
-    /// ([`Attempt::repeat`](crate::Attempt::repeat)) with required terms; a solve's report has the first attempt's.
+    /// f(θ₀) (after clamping θ₀ into the bounds). With required terms, NaN where it is not
+    /// computed: with [`SolverOptions::record_initial_cost`](crate::SolverOptions::record_initial_cost)
+    /// off, and in the report of a later attempt ([`Attempt::repeat`](crate::Attempt::repeat);
+    /// a solve's report has the first attempt's).
     pub initial_cost: f64,
     /// f(θ) at the returned θ.
     pub final_cost: f64,

@@ -776,6 +776,8 @@ impl Robot {
             options: Some(SolverOptions {
                 max_iterations: max_iters,
                 time_budget,
+                // As the CLI: `Solution` has no initial cost, so no clearance search at θ₀.
+                record_initial_cost: false,
                 ..kind.options_for(&restart_options)
             }),
             restarts: restart_options,
