@@ -378,7 +378,7 @@ pub fn drive<M: Method + ?Sized>(
     report.jacobian_evaluations = counted.jacobian_evaluations();
     match at_stage_end {
         Some(state) if !moved => {
-            report.finish_with_slack(method.q(), f, problem, method.workspace(), state.slack, attempt.started)
+            report.finish_with_slack(problem, method.q(), f, method.workspace(), state.slack, attempt.started)
         }
         _ => report.finish_evaluated(problem, method.q(), f, method.workspace(), attempt.started),
     }

@@ -619,17 +619,7 @@ impl Problem {
     /// The smallest [`Slack`] over the required terms at `q`, whose frames `k` holds, with the
     /// block it belongs to; `None` without required terms. NaN is returned as the smallest.
     pub fn slack(&self, q: &[f64], k: &Kinematics) -> Option<(usize, Slack)> {
-        let ctx = EvalContext { rig: &self.rig, q, kinematics: k };
-        let mut best: Option<(usize, Slack)> = None;
-        for &b in &self.required {
-            let Some(s) = self.block_term(&self.blocks[b]).slack(&ctx) else { continue };
-            // NaN sorts below every number, so a NaN slack is the one reported.
-            let below = |m: &Slack| !m.value.is_nan() && (s.value.is_nan() || s.value < m.value);
-            if best.as_ref().is_none_or(|(_, m)| below(m)) {
-                best = Some((b, s));
-            }
-        }
-        best
+        self.required_state(q, k).slack
     }
 
     /// The required terms at `q` (frames `k`) in one pass, each term's slack computed once:
@@ -646,6 +636,7 @@ impl Problem {
                 state.inactive = false;
                 continue;
             };
+            // NaN sorts below every number, so a NaN slack is the one reported.
             let below = |m: &Slack| !m.value.is_nan() && (s.value.is_nan() || s.value < m.value);
             if state.slack.as_ref().is_none_or(|(_, m)| below(m)) {
                 state.slack = Some((b, s));
@@ -661,11 +652,7 @@ impl Problem {
     /// Whether some required term's slack at `q` (frames `k`) is below its
     /// [rescue limit](Term::rescue_limit) (or NaN); `false` if none has a limit.
     pub fn beyond_rescue(&self, q: &[f64], k: &Kinematics) -> bool {
-        let ctx = EvalContext { rig: &self.rig, q, kinematics: k };
-        self.required.iter().any(|&b| {
-            let t = self.block_term(&self.blocks[b]);
-            t.rescue_limit().is_some_and(|limit| t.slack(&ctx).is_some_and(|s| s.value.is_nan() || s.value < limit))
-        })
+        self.required_state(q, k).beyond_rescue
     }
 
     /// Whether every required term's constraints hold (slack ≥ 0) at `q` with frames `k`;

@@ -106,7 +106,12 @@ pub struct ConstraintSlack {
 
 impl ConstraintSlack {
     fn of(problem: &Problem, q: &[f64], ws: &Workspace) -> Option<Self> {
-        problem.slack(q, &ws.kinematics).map(|(block, s)| ConstraintSlack { block, value: s.value, at: s.at })
+        problem.slack(q, &ws.kinematics).map(Self::from_block)
+    }
+
+    /// From [`Problem::slack`]'s block and slack.
+    fn from_block((block, s): (usize, crate::terms::Slack)) -> Self {
+        ConstraintSlack { block, value: s.value, at: s.at }
     }
 }
 
@@ -283,12 +288,7 @@ impl SolveReport {
     /// Like [`finish`](Self::finish) when `ws` already holds the evaluation at `q` with cost `f`
     /// (the accepted point of a least-squares solver): no evaluation is repeated.
     pub fn finish_evaluated(&mut self, problem: &Problem, q: &[f64], f: f64, ws: &Workspace, started: Instant) {
-        self.q.clear();
-        self.q.extend_from_slice(q);
-        self.final_cost = f;
-        problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
-        self.constraint = ConstraintSlack::of(problem, q, ws);
-        self.elapsed = started.elapsed();
+        self.finish_with_slack(problem, q, f, ws, problem.slack(q, &ws.kinematics), started);
     }
 
     /// [`finish_evaluated`](Self::finish_evaluated) with the required terms' smallest slack at
@@ -296,9 +296,9 @@ impl SolveReport {
     /// again.
     pub(crate) fn finish_with_slack(
         &mut self,
+        problem: &Problem,
         q: &[f64],
         f: f64,
-        problem: &Problem,
         ws: &Workspace,
         slack: Option<(usize, crate::terms::Slack)>,
         started: Instant,
@@ -307,7 +307,7 @@ impl SolveReport {
         self.q.extend_from_slice(q);
         self.final_cost = f;
         problem.goal_errors_from_frames(&ws.kinematics, &mut self.goal_errors);
-        self.constraint = slack.map(|(block, s)| ConstraintSlack { block, value: s.value, at: s.at });
+        self.constraint = slack.map(ConstraintSlack::from_block);
         self.elapsed = started.elapsed();
     }
 
