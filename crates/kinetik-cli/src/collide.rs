@@ -147,9 +147,3 @@ pub(crate) fn model(
 pub(crate) fn term(model: &Arc<CollisionModel>, args: &CollisionArgs) -> Result<ClearanceTerm, CliError> {
     ClearanceTerm::new(model.clone(), args.margin, DEFAULT_MU).map_err(|e| CliError::input(e.to_string()))
 }
-
-/// The restart cap: `given`, else the library's default, the larger one with collision
-/// checking on (`kinetik::DEFAULT_MAX_RESTARTS_REQUIRED`).
-pub(crate) fn restarts(given: Option<usize>, checking: bool) -> usize {
-    given.unwrap_or(if checking { kinetik::DEFAULT_MAX_RESTARTS_REQUIRED } else { kinetik::DEFAULT_MAX_RESTARTS })
-}

@@ -198,7 +198,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), CliError> {
             output::check("--plot", &args.plot.join(format!("{}.{ext}", case.name)), &inputs)?;
         }
     }
-    let max_restarts = crate::collide::restarts(args.restarts, args.collision.enabled());
+    let max_restarts = args.restarts.unwrap_or_else(|| kinetik::default_max_restarts(args.collision.enabled()));
     let restarts = RestartOptions { max_restarts, ..Default::default() };
     let total = cases.len() * kinds.len() * (args.count + args.count.min(PLOT_TARGETS));
     let progress = Progress::new(total as u64);

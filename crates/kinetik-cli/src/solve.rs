@@ -355,7 +355,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     };
     let tracking = matches!(start, Init::Previous(_));
     let restarts = RestartOptions {
-        max_restarts: collide::restarts(a.restarts, collision.is_some()),
+        max_restarts: a.restarts.unwrap_or_else(|| kinetik::default_max_restarts(collision.is_some())),
         seed: a.seed,
         position_tolerance: a.pos_tol,
         rotation_tolerance: a.rot_tol,

@@ -48,7 +48,7 @@ pub use problem::{Bounds, ColumnBlock, GoalId, Mask, Problem, RowStructure, Term
 pub use report::{ConstraintSlack, IterationRecord, SolveReport, Termination};
 pub use restarts::{
     DEFAULT_MAX_RESTARTS, DEFAULT_MAX_RESTARTS_REQUIRED, RestartOptions, RestartOrder, Restarting, Stagnation,
-    StagnationRule,
+    StagnationRule, default_max_restarts,
 };
 pub use rig::{Actuation, Joint, JointId, JointKind, JointSpec, Limits, Link, LinkId, Rig, RigBuilder};
 pub use solver::{Abandon, Attempt, Solver, initial_point};

@@ -48,6 +48,12 @@ pub const DEFAULT_MAX_RESTARTS: usize = 50;
 /// stagnates or collides deeply ends at once (docs/collision.md, "Speed", has the measurements).
 pub const DEFAULT_MAX_RESTARTS_REQUIRED: usize = 100;
 
+/// The default restart cap for a problem with or without [required](crate::Term::required)
+/// terms: [`DEFAULT_MAX_RESTARTS_REQUIRED`] or [`DEFAULT_MAX_RESTARTS`].
+pub fn default_max_restarts(required_terms: bool) -> usize {
+    if required_terms { DEFAULT_MAX_RESTARTS_REQUIRED } else { DEFAULT_MAX_RESTARTS }
+}
+
 /// Where restarts start from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[non_exhaustive]

@@ -759,13 +759,8 @@ impl Robot {
         }
         let tracking = matches!(init, Init::Previous);
         let collision = self.collision_model(py, obstacles.as_ref(), self_collision)?.map(|m| (m, margin));
-        let checking = collision.is_some();
         let restart_options = RestartOptions {
-            max_restarts: restarts.unwrap_or(if checking {
-                kinetik::DEFAULT_MAX_RESTARTS_REQUIRED
-            } else {
-                kinetik::DEFAULT_MAX_RESTARTS
-            }),
+            max_restarts: restarts.unwrap_or_else(|| kinetik::default_max_restarts(collision.is_some())),
             seed: seed.unwrap_or(0),
             position_tolerance: pos_tol,
             rotation_tolerance: rot_tol,

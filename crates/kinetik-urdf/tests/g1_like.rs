@@ -206,15 +206,19 @@ fn the_goal_chains_from_the_pelvis_have_the_expected_dofs() {
 
 #[test]
 fn kinetik_fk_matches_the_independent_reference_at_the_goal_frames() {
-    let rows = table();
-    let rig = rig();
-    let mut rng = Rng::new(1401);
+    fk_matches_the_reference(&table(), &rig(), &TIPS, 1401);
+}
+
+/// kinetik's FK at `tips` against the rows multiplied out, to 1e-12 per entry, at the zero pose
+/// and 199 seeded configurations within the limits.
+fn fk_matches_the_reference(rows: &[Row], rig: &Rig, tips: &[&str], seed: u64) {
+    let mut rng = Rng::new(seed);
     for k in 0..200 {
-        let q = if k == 0 { vec![0.0; rig.dof()] } else { config(&mut rng, &rig) };
-        let by_name = named(&rig, &q);
-        for tip in TIPS {
-            let want = reference_pose(&rows, tip, &by_name);
-            let got = kinematics::link_pose(&rig, rig.link_id(tip).unwrap(), &q).unwrap().to_homogeneous();
+        let q = if k == 0 { vec![0.0; rig.dof()] } else { config(&mut rng, rig) };
+        let by_name = named(rig, &q);
+        for &tip in tips {
+            let want = reference_pose(rows, tip, &by_name);
+            let got = kinematics::link_pose(rig, rig.link_id(tip).unwrap(), &q).unwrap().to_homogeneous();
             let diff = (0..4).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| (got[(i, j)] - want[i][j]).abs());
             let diff = diff.fold(0.0, f64::max);
             assert!(diff < 1e-12, "configuration {k}, {tip}: {diff:e} off the reference");
@@ -333,18 +337,5 @@ fn the_dex3_goal_chains_hold_33_joints() {
 
 #[test]
 fn kinetik_fk_matches_the_independent_reference_on_the_dex3_goal_frames() {
-    let rows = dex3_table();
-    let rig = dex3().chains("pelvis", &DEX3_TIPS).unwrap();
-    let mut rng = Rng::new(1403);
-    for k in 0..200 {
-        let q = if k == 0 { vec![0.0; rig.dof()] } else { config(&mut rng, &rig) };
-        let by_name = named(&rig, &q);
-        for tip in DEX3_TIPS {
-            let want = reference_pose(&rows, tip, &by_name);
-            let got = kinematics::link_pose(&rig, rig.link_id(tip).unwrap(), &q).unwrap().to_homogeneous();
-            let diff = (0..4).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| (got[(i, j)] - want[i][j]).abs());
-            let diff = diff.fold(0.0, f64::max);
-            assert!(diff < 1e-12, "configuration {k}, {tip}: {diff:e} off the reference");
-        }
-    }
+    fk_matches_the_reference(&dex3_table(), &dex3().chains("pelvis", &DEX3_TIPS).unwrap(), &DEX3_TIPS, 1403);
 }
