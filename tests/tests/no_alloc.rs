@@ -137,3 +137,36 @@ fn tracker_frames_allocate_nothing() {
     });
     assert_eq!(n, 0, "tracker allocated {n} times in 30 frames");
 }
+
+/// Batch solves from nearby solutions: the memory's search and insert, and a restarting solve
+/// from guesses, allocate nothing once set up.
+#[test]
+fn nearest_starts_allocate_nothing() {
+    let rig = rigs::panda();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let mut p = Problem::new(rig.clone());
+    let g = p.add_goal(Goal::pose(tip, Isometry3::identity())).unwrap();
+    let targets = reachable_targets(&rig, p.bounds(), tip, 40, 9);
+    let q0 = rig.zero_pose();
+    let mut memory = kinetik::nearest::NearestSolutions::new(1, rig.dof(), 16, true);
+    let (mut s, _) = native(20).into_iter().map(|(n, s)| (s, n)).next().unwrap();
+    let mut report = SolveReport::default();
+    let mut pass = |memory: &mut kinetik::nearest::NearestSolutions, report: &mut SolveReport| {
+        let mut tried = 0;
+        for t in &targets {
+            p.set_goal_target(g, *t).unwrap();
+            let mut starts = [&[][..]; kinetik::nearest::GUESSES];
+            let n = memory.nearest_into(std::slice::from_ref(t), &mut starts);
+            tried += n;
+            s.solve_with_guesses(&p, &starts[..n], &q0, report).unwrap();
+            let q: [f64; 7] = report.q[..].try_into().unwrap();
+            memory.remember(std::slice::from_ref(t), &q);
+        }
+        tried
+    };
+    pass(&mut memory, &mut report); // warm-up
+    let mut tried = 0;
+    let n = allocations_in(|| tried = pass(&mut memory, &mut report));
+    assert!(tried > 40, "the guesses were not used");
+    assert_eq!(n, 0, "{n} allocations in 40 solves from nearest starts");
+}

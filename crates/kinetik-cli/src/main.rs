@@ -223,9 +223,11 @@ pub(crate) struct SolveArgs {
     /// Goal type.
     #[arg(long, value_enum, default_value = "pose")]
     pub(crate) goal: GoalArg,
-    /// Initial guess: zero (clipped into the limits), mid (middle of the limits), previous (the
-    /// previous row's solution), or a CSV file with columns q0..q{n-1} (one row, or one per target).
-    #[arg(long, default_value = "zero")]
+    /// Initial guess: nearest (the default: the solution of the nearest earlier target among
+    /// the rows of its block of 256, then the zero pose as the first restart), zero (clipped
+    /// into the limits), mid (middle of the limits), previous (the previous row's solution,
+    /// for tracking), or a CSV file with columns q0..q{n-1} (one row, or one per target).
+    #[arg(long, default_value = "nearest")]
     pub(crate) init: String,
     /// Restarts when a solve misses the tolerances (0: none; default 50, or 100 with
     /// --obstacles or --self-collision). Each target stops at the first attempt that meets

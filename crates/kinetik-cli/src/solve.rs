@@ -142,6 +142,9 @@ enum Init {
     PerRow(Box<InitRows>),
     /// The previous row's solution (the first row starts from the zero pose).
     Previous(Vec<f64>),
+    /// The solution of the nearest earlier target of the row's block, then this start
+    /// (the zero pose) as the first restart.
+    Nearest(Vec<f64>),
 }
 
 /// A `--init` file of one row per target, streamed in step with the targets.
@@ -200,6 +203,7 @@ fn init(spec: &str, rig: &kinetik::Rig) -> Result<Init, CliError> {
         "zero" => Init::Fixed(rig.zero_pose()),
         "mid" => Init::Fixed(rig.mid_pose()),
         "previous" => Init::Previous(rig.zero_pose()),
+        "nearest" => Init::Nearest(rig.zero_pose()),
         file => {
             let stream = CsvStream::open(Path::new(file))?;
             let mut rows = InitRows { stream, ahead: Default::default(), dof: rig.dof(), used: 0 };
@@ -320,7 +324,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     if let Some(p) = &a.prior {
         inputs.push(Input { flag: "--prior", path: p });
     }
-    if !matches!(a.init.as_str(), "zero" | "mid" | "previous") {
+    if !matches!(a.init.as_str(), "zero" | "mid" | "previous" | "nearest") {
         inputs.push(Input { flag: "--init", path: Path::new(&a.init) });
     }
     for (flag, path) in a.collision.inputs() {
@@ -430,43 +434,46 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     let mut out = CsvOut::create("--out", &a.out, &inputs, &header)?;
 
     // One row's solve. `q0` was checked against the rig by the caller, with its file and line.
-    let solve_row =
-        |state: &mut Result<State, CliError>, target: &[Isometry3<f64>], q0: &[f64]| -> Result<Row, CliError> {
-            let (p, ids, smooth, s, report) = state.as_mut().map_err(|e| e.clone())?;
-            for (id, t) in ids.iter().zip(target) {
-                p.set_goal_target(*id, *t)?;
-            }
-            if let Some(id) = smooth {
-                p.set_regularization_reference(*id, q0)?;
-            }
-            let t0 = Instant::now();
-            s.solve_into(p, q0, report)?;
-            let solve_ns = t0.elapsed().as_nanos();
-            let goal_errs: Vec<(f64, f64)> = report
-                .goal_errors
-                .iter()
-                .map(|e| (e.position, if a.goal == GoalArg::Pose { e.rotation } else { 0.0 }))
-                .collect();
-            // NaN-keeping maxima: a NaN must reach the finiteness check, not vanish in a fold.
-            let pos_err = max_or_nan(goal_errs.iter().map(|e| e.0));
-            let rot_err = max_or_nan(goal_errs.iter().map(|e| e.1));
-            // Success: the goals met, the limits held, and no overlap of kinetik's geometry.
-            let success = goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol)
-                && p.bounds().contains(&report.q, 0.0)
-                && report.constraints_hold();
-            let min_dist = report.constraint.map(|c| c.value);
-            Ok(Row {
-                success,
-                pos_err,
-                rot_err,
-                goal_errs,
-                iterations: report.iterations,
-                solve_ns,
-                max_dq: None,
-                min_dist,
-                q: report.q.clone(),
-            })
-        };
+    let solve_row = |state: &mut Result<State, CliError>,
+                     target: &[Isometry3<f64>],
+                     q0: &[f64],
+                     guesses: &[&[f64]]|
+     -> Result<Row, CliError> {
+        let (p, ids, smooth, s, report) = state.as_mut().map_err(|e| e.clone())?;
+        for (id, t) in ids.iter().zip(target) {
+            p.set_goal_target(*id, *t)?;
+        }
+        if let Some(id) = smooth {
+            p.set_regularization_reference(*id, q0)?;
+        }
+        let t0 = Instant::now();
+        s.solve_with_guesses(p, guesses, q0, report)?;
+        let solve_ns = t0.elapsed().as_nanos();
+        let goal_errs: Vec<(f64, f64)> = report
+            .goal_errors
+            .iter()
+            .map(|e| (e.position, if a.goal == GoalArg::Pose { e.rotation } else { 0.0 }))
+            .collect();
+        // NaN-keeping maxima: a NaN must reach the finiteness check, not vanish in a fold.
+        let pos_err = max_or_nan(goal_errs.iter().map(|e| e.0));
+        let rot_err = max_or_nan(goal_errs.iter().map(|e| e.1));
+        // Success: the goals met, the limits held, and no overlap of kinetik's geometry.
+        let success = goal_errs.iter().all(|&(p, r)| p <= a.pos_tol && r <= a.rot_tol)
+            && p.bounds().contains(&report.q, 0.0)
+            && report.constraints_hold();
+        let min_dist = report.constraint.map(|c| c.value);
+        Ok(Row {
+            success,
+            pos_err,
+            rot_err,
+            goal_errs,
+            iterations: report.iterations,
+            solve_ns,
+            max_dq: None,
+            min_dist,
+            q: report.q.clone(),
+        })
+    };
     // A start from a file, checked with its location.
     let checked = |file: &str, line: u64, q: &[f64]| -> Result<(), CliError> {
         check_q(&rig, q).map_err(|e| CliError::input(format!("{file}:{line}: {e}")))
@@ -502,7 +509,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                         Some(f) => f,
                         None => &mut st,
                     };
-                    let mut r = solve_row(state, t, q)?;
+                    let mut r = solve_row(state, t, q, &[])?;
                     first = None;
                     r.max_dq = Some(max_or_nan(r.q.iter().zip(q.iter()).map(|(a, b)| (a - b).abs())));
                     q.clone_from(&r.q);
@@ -512,14 +519,27 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
             }
             Init::Fixed(q0) => {
                 checked(&a.init, 1, q0)?;
-                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], q0))?
+                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], q0, &[]))?
             }
+            Init::Nearest(q0) => kinetik::nearest::map_nearest(
+                &targets,
+                n,
+                a.goal == GoalArg::Pose,
+                a.threads,
+                make_state,
+                |st, i, guess| {
+                    let mut r = solve_row(st, &targets[i], q0, guess.starts())?;
+                    r.solve_ns += guess.search.as_nanos(); // the search is part of the solve
+                    Ok::<_, CliError>(r)
+                },
+                |r: &Row| r.success.then_some(r.q.as_slice()),
+            )?,
             Init::PerRow(file) => {
                 let qs = file.take(targets.len(), &targets_name)?;
                 for (line, q) in &qs {
                     checked(&a.init, *line, q)?;
                 }
-                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], &qs[i].1))?
+                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], &qs[i].1, &[]))?
             }
         };
         for r in &rows {

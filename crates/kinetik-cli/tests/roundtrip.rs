@@ -331,3 +331,32 @@ fn position_targets_by_column_name_with_tolerances_and_iteration_cap() {
         }
     }
 }
+
+#[test]
+fn nearest_starts_are_the_default_and_reset_at_each_block() {
+    // `--init nearest` (the default) starts a row from the solutions of the nearest earlier rows
+    // of its block of 256 (kinetik::nearest::BLOCK), then from the zero pose. So a block's first
+    // row is solved exactly as with `--init zero`, later rows differ from it, and the answers
+    // do not depend on --threads.
+    let rig = kinetik::rigs::panda();
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (configs, poses) = (d.join("q.csv"), d.join("poses.csv"));
+    write_configs(&configs, &random_configs(&rig, 300, 77, 0.05));
+    fk("panda", &configs, &poses);
+    let default = solve("panda", 7, &poses, &d.join("a.csv"), &[]);
+    let nearest = solve("panda", 7, &poses, &d.join("b.csv"), &["--init", "nearest", "--threads", "2"]);
+    let zero = solve("panda", 7, &poses, &d.join("c.csv"), &["--init", "zero"]);
+    assert_eq!(default.qs(7), nearest.qs(7), "the default is nearest, on any --threads");
+    assert_eq!(default.column("iterations"), nearest.column("iterations"));
+    let (qn, qz) = (nearest.qs(7), zero.qs(7));
+    let (itn, itz) = (nearest.column("iterations"), zero.column("iterations"));
+    for row in [0, kinetik::nearest::BLOCK] {
+        assert_eq!((&qn[row], itn[row]), (&qz[row], itz[row]), "row {row} starts a block: no guess");
+    }
+    let differ = (1..300).filter(|&i| i != kinetik::nearest::BLOCK && itn[i] != itz[i]).count();
+    assert!(differ > 100, "only {differ} rows differ from --init zero: the guesses were not used");
+    assert!(nearest.column("success").iter().all(|&s| s == 1.0), "every reachable target solved");
+    // Fewer iterations overall, the point of the default (docs/design.md, "Nearest starts").
+    assert!(itn.iter().sum::<f64>() < itz.iter().sum::<f64>());
+}

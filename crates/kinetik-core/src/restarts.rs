@@ -301,6 +301,32 @@ impl<S: Solver> Solver for Restarting<S> {
     }
 
     fn solve_into(&mut self, problem: &Problem, q0: &[f64], report: &mut SolveReport) -> Result<()> {
+        self.solve_from(problem, &[], q0, report)
+    }
+
+    fn solve_with_guesses(
+        &mut self,
+        problem: &Problem,
+        guesses: &[&[f64]],
+        q0: &[f64],
+        report: &mut SolveReport,
+    ) -> Result<()> {
+        crate::kinematics::check_q(problem.rig(), q0)?;
+        self.solve_from(problem, guesses, q0, report)
+    }
+}
+
+impl<S: Solver> Restarting<S> {
+    /// The restarting solve: the first attempt from the first guess if there is one, else from
+    /// `q0`; with guesses, the other guesses and then `q0` are the first restarts. Sampled
+    /// restarts are around `q0` in either case.
+    fn solve_from(
+        &mut self,
+        problem: &Problem,
+        guesses: &[&[f64]],
+        q0: &[f64],
+        report: &mut SolveReport,
+    ) -> Result<()> {
         let restarts = &self.restarts;
         restarts.validate()?;
         let started = Instant::now();
@@ -313,13 +339,13 @@ impl<S: Solver> Solver for Restarting<S> {
                 floor: restarts.position_tolerance * restarts.position_tolerance,
             }),
         };
-        self.inner.solve_attempt(problem, q0, report, &attempt(restarts.max_restarts > 0, false))?;
+        let first = guesses.first().copied().unwrap_or(q0);
+        self.inner.solve_attempt(problem, first, report, &attempt(restarts.max_restarts > 0, false))?;
         if restarts.max_restarts == 0 || restarts.is_success(report) {
             return Ok(());
         }
         let initial_cost = report.initial_cost;
-        let (mut iters, mut res_evals, mut jac_evals) =
-            (report.iterations, report.residual_evaluations, report.jacobian_evaluations);
+        let mut totals = Totals::of(report);
         let mut rng = SplitMix64::new(restarts.seed);
         let (scratch, q_start, q_base) = (&mut self.scratch, &mut self.q_start, &mut self.q_base);
         q_base.clear();
@@ -340,10 +366,30 @@ impl<S: Solver> Solver for Restarting<S> {
         tops.clear_candidates(problem.dof());
         tops.offer(report);
         let mut used = 0;
+        // With guesses, the other guesses and then the caller's own start are the first
+        // restarts (before any kept back).
+        let offset = guesses.len();
+        for k in 1..=offset {
+            if used == restarts.max_restarts || restarts.is_success(report) || out_of_time() {
+                break;
+            }
+            used += 1;
+            match guesses.get(k) {
+                Some(g) => {
+                    crate::kinematics::check_q(problem.rig(), g)?;
+                    q_start.copy_from_slice(g);
+                    problem.bounds().project(q_start);
+                }
+                None => q_start.copy_from_slice(q_base),
+            }
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(used < restarts.max_restarts, true))?;
+            tops.offer(scratch);
+            totals.absorb(restarts, scratch, report);
+        }
         let keep = &mut self.keep;
         while used < explore && !restarts.is_success(report) && !out_of_time() {
             used += 1;
-            restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            restart_start(restarts.order, used - offset.min(used - 1), q_base, problem.bounds(), &mut rng, q_start);
             // Two restarts in three are limb-wise: the best attempt's parameters that only the
             // goals it met depend on are kept, the rest start afresh (a humanoid whose one foot
             // missed keeps its hands and other foot); the third is a fresh start throughout.
@@ -351,13 +397,8 @@ impl<S: Solver> Solver for Restarting<S> {
                 keep_met_limbs(problem, restarts, report, keep, q_start);
             }
             self.inner.solve_attempt(problem, q_start, scratch, &attempt(true, true))?;
-            iters += scratch.iterations;
-            res_evals += scratch.residual_evaluations;
-            jac_evals += scratch.jacobian_evaluations;
             tops.offer(scratch);
-            if better(restarts, scratch, report) {
-                std::mem::swap(report, scratch);
-            }
+            totals.absorb(restarts, scratch, report);
         }
         let mut k = 0;
         while used < restarts.max_restarts && !restarts.is_success(report) && !out_of_time() && k < tops.len() {
@@ -365,12 +406,7 @@ impl<S: Solver> Solver for Restarting<S> {
             q_start.copy_from_slice(tops.q(k));
             k += 1;
             self.inner.solve_attempt(problem, q_start, scratch, &Attempt { resume: true, ..attempt(false, true) })?;
-            iters += scratch.iterations;
-            res_evals += scratch.residual_evaluations;
-            jac_evals += scratch.jacobian_evaluations;
-            if better(restarts, scratch, report) {
-                std::mem::swap(report, scratch);
-            }
+            totals.absorb(restarts, scratch, report);
         }
         // Kept-back restarts that found no abandoned attempt to continue (a solver that never
         // abandons, such as CCD or a backend) are ordinary fresh restarts, the last one run to
@@ -378,25 +414,52 @@ impl<S: Solver> Solver for Restarting<S> {
         while used < restarts.max_restarts && !restarts.is_success(report) && !out_of_time() {
             used += 1;
             let last = used == restarts.max_restarts;
-            restart_start(restarts.order, used, q_base, problem.bounds(), &mut rng, q_start);
+            restart_start(restarts.order, used - offset.min(used - 1), q_base, problem.bounds(), &mut rng, q_start);
             self.inner.solve_attempt(problem, q_start, scratch, &attempt(!last, true))?;
-            iters += scratch.iterations;
-            res_evals += scratch.residual_evaluations;
-            jac_evals += scratch.jacobian_evaluations;
-            if better(restarts, scratch, report) {
-                std::mem::swap(report, scratch);
-            }
+            totals.absorb(restarts, scratch, report);
         }
         if !restarts.is_success(report) && out_of_time() {
             report.termination = Termination::TimeBudget;
         }
         report.initial_cost = initial_cost;
-        report.iterations = iters;
-        report.residual_evaluations = res_evals;
-        report.jacobian_evaluations = jac_evals;
+        totals.write(report);
         report.restarts = used;
         report.elapsed = started.elapsed();
         Ok(())
+    }
+}
+
+/// The work of every attempt of a solve, summed: the report keeps the best attempt's θ and
+/// history, and these totals.
+struct Totals {
+    iterations: usize,
+    residual_evaluations: usize,
+    jacobian_evaluations: usize,
+}
+
+impl Totals {
+    fn of(r: &SolveReport) -> Self {
+        Totals {
+            iterations: r.iterations,
+            residual_evaluations: r.residual_evaluations,
+            jacobian_evaluations: r.jacobian_evaluations,
+        }
+    }
+
+    /// Adds `attempt`'s work, and swaps it into `best` if it is better.
+    fn absorb(&mut self, restarts: &RestartOptions, attempt: &mut SolveReport, best: &mut SolveReport) {
+        self.iterations += attempt.iterations;
+        self.residual_evaluations += attempt.residual_evaluations;
+        self.jacobian_evaluations += attempt.jacobian_evaluations;
+        if better(restarts, attempt, best) {
+            std::mem::swap(best, attempt);
+        }
+    }
+
+    fn write(&self, r: &mut SolveReport) {
+        r.iterations = self.iterations;
+        r.residual_evaluations = self.residual_evaluations;
+        r.jacobian_evaluations = self.jacobian_evaluations;
     }
 }
 

@@ -40,6 +40,22 @@ pub trait Solver {
         self.solve_into(problem, q0, report)
     }
 
+    /// Solves `problem` from the guesses first, in order, and then from `q0`: guesses that may
+    /// be good (the solutions of nearby targets) without giving up the caller's own start.
+    /// [`Restarting`](crate::Restarting) makes the other guesses and `q0` its first restarts
+    /// and samples the rest around `q0` as usual, all within `max_restarts`. A solver without
+    /// restarts has only the one attempt, from the first guess (the default; `q0` with none).
+    fn solve_with_guesses(
+        &mut self,
+        problem: &Problem,
+        guesses: &[&[f64]],
+        q0: &[f64],
+        report: &mut SolveReport,
+    ) -> Result<()> {
+        crate::kinematics::check_q(problem.rig(), q0)?;
+        self.solve_into(problem, guesses.first().copied().unwrap_or(q0), report)
+    }
+
     /// Like [`solve_into`](Self::solve_into), returning a fresh report.
     fn solve(&mut self, problem: &Problem, q0: &[f64]) -> Result<SolveReport> {
         let mut r = SolveReport::default();
@@ -74,6 +90,16 @@ impl<S: Solver + ?Sized> Solver for Box<S> {
         attempt: &Attempt,
     ) -> Result<()> {
         (**self).solve_attempt(problem, q0, report, attempt)
+    }
+
+    fn solve_with_guesses(
+        &mut self,
+        problem: &Problem,
+        guesses: &[&[f64]],
+        q0: &[f64],
+        report: &mut SolveReport,
+    ) -> Result<()> {
+        (**self).solve_with_guesses(problem, guesses, q0, report)
     }
 }
 

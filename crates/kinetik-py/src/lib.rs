@@ -281,6 +281,8 @@ fn frame(row: &[f64], c: usize, pose: bool, at: &str) -> PyResult<Isometry3<f64>
 
 /// The starts of a solve.
 enum Init {
+    /// As `kinetik solve --init nearest`: the nearest earlier row's solution, then this start.
+    Nearest(Vec<f64>),
     Fixed(Vec<f64>),
     PerRow(Vec<Vec<f64>>),
     Previous,
@@ -347,7 +349,7 @@ impl Job {
         Ok((p, ids, smooth, s, SolveReport::default()))
     }
 
-    fn solve_row(&self, st: &mut State, i: usize, q0: &[f64]) -> Result<Row, String> {
+    fn solve_row(&self, st: &mut State, i: usize, q0: &[f64], guesses: &[&[f64]]) -> Result<Row, String> {
         let (p, ids, smooth, s, report) = st;
         for (id, t) in ids.iter().zip(&self.targets[i]) {
             p.set_goal_target(*id, *t).map_err(|e| format!("targets[{i}]: {e}"))?;
@@ -356,7 +358,8 @@ impl Job {
             p.set_regularization_reference(*id, q0).map_err(|e| e.to_string())?;
         }
         let t0 = Instant::now();
-        s.solve_into(p, q0, report).map_err(|e| e.to_string())?;
+        s.solve_with_guesses(p, guesses, q0, report)
+        .map_err(|e| e.to_string())?;
         let solve_ns = t0.elapsed().as_nanos() as u64;
         let errs: Vec<(f64, f64)> =
             report.goal_errors.iter().map(|e| (e.position, if self.pose { e.rotation } else { 0.0 })).collect();
@@ -395,12 +398,26 @@ impl Job {
                 let mut q = self.rig.zero_pose();
                 let mut out = Vec::with_capacity(self.targets.len());
                 for i in 0..self.targets.len() {
-                    let r = self.solve_row(if i == 0 { &mut st0 } else { &mut st }, i, &q)?;
+                    let r = self.solve_row(if i == 0 { &mut st0 } else { &mut st }, i, &q, &[])?;
                     q.clone_from(&r.q);
                     out.push(r);
                 }
                 Ok(out)
             }
+            Init::Nearest(q0) => kinetik::nearest::map_nearest(
+                &self.targets,
+                self.rig.dof(),
+                self.pose,
+                self.threads,
+                || self.state(&self.config, false),
+                |st, i, guess| {
+                    let st = st.as_mut().map_err(|e| e.clone())?;
+                    let mut r = self.solve_row(st, i, q0, guess.starts())?;
+                    r.solve_ns += guess.search.as_nanos() as u64; // the search is part of the solve
+                    Ok(r)
+                },
+                |r: &Row| r.success.then_some(r.q.as_slice()),
+            ),
             Init::Fixed(q0) => self.batch(|_| q0),
             Init::PerRow(qs) => self.batch(|i| &qs[i]),
         }
@@ -412,7 +429,7 @@ impl Job {
             self.threads,
             || self.state(&self.config, false),
             |st, i, _| match st {
-                Ok(st) => self.solve_row(st, i, start(i)),
+                Ok(st) => self.solve_row(st, i, start(i), &[]),
                 Err(e) => Err(e.clone()),
             },
         )
@@ -727,13 +744,14 @@ impl Robot {
         }
         let dof = self.rig.dof();
         let init = match init {
-            None => Init::Fixed(self.rig.zero_pose()),
+            None => Init::Nearest(self.rig.zero_pose()),
             Some(v) => match v.extract::<String>() {
                 Ok(s) => match s.as_str() {
+                    "nearest" => Init::Nearest(self.rig.zero_pose()),
                     "zero" => Init::Fixed(self.rig.zero_pose()),
                     "mid" => Init::Fixed(self.rig.mid_pose()),
                     "previous" => Init::Previous,
-                    o => return Err(err(format!("init: `{o}` is not \"zero\", \"mid\", \"previous\" or an array"))),
+                    o => return Err(err(format!("init: `{o}` is not \"nearest\", \"zero\", \"mid\", \"previous\" or an array"))),
                 },
                 Err(_) => {
                     let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = v.extract()?;

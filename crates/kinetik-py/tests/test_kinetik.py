@@ -136,9 +136,15 @@ def test_solve_meets_targets_by_the_independent_fk(panda):
 def test_position_goals_and_init_forms(panda):
     qs = random_q(panda, 20, 3)
     targets = panda.fk(qs)[:, :3]
-    for init in ["zero", "mid", qs[0], qs]:
+    for init in [None, "nearest", "zero", "mid", qs[0], qs]:
         sol = panda.solve(targets, goal="position", init=init)
         assert sol.success.all()
+    # The default is "nearest": the first row starts at the zero pose, as with "zero"; later
+    # rows start from earlier rows' solutions.
+    a, b, z = (panda.solve(panda.fk(qs), init=i) for i in (None, "nearest", "zero"))
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.iterations, b.iterations)
+    assert a.iterations[0] == z.iterations[0] and np.array_equal(a.q[0], z.q[0])
+    assert not np.array_equal(a.iterations, z.iterations)
     sol = panda.solve(panda.fk(qs), init=qs)  # starting at each solution: no iteration needed
     assert np.array_equal(sol.q, qs) and (sol.iterations == 0).all()
 
@@ -159,7 +165,7 @@ def kinetik_bin():
     pytest.skip("the kinetik binary is not built (cargo build -p kinetik-cli, or set KINETIK_BIN)")
 
 
-@pytest.mark.parametrize("init", ["zero", "previous"])
+@pytest.mark.parametrize("init", ["nearest", "zero", "previous"])
 def test_same_output_as_the_cli(panda, tmp_path, init):
     qs = random_q(panda, 40, 5)
     if init == "previous":  # a smooth path, as tracking needs

@@ -56,6 +56,7 @@ pub use kinetik_urdf as urdf;
 
 #[cfg(feature = "parallel")]
 pub mod batch;
+pub mod nearest;
 
 /// Errors of the facade: a core error, or a solver name that is unknown or not compiled in.
 #[derive(Debug, thiserror::Error)]

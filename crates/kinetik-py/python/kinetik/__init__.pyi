@@ -107,8 +107,10 @@ class Robot:
         margin: float = 0.005,
     ) -> Solution:
         """Batch IK as ``kinetik solve`` does it. ``targets``: (m, 7 x tips) for pose goals or
-        (m, 3 x tips) for ``goal="position"``. ``init``: "zero" (default), "mid", "previous" or an
-        array (dof,) or (m, dof). With ``obstacles`` or ``self_collision=True`` (URDF robots),
+        (m, 3 x tips) for ``goal="position"``. ``init``: "nearest" (default: each row
+        starts from the solutions of the nearest earlier rows of its block of 256, then from the
+        zero pose, as ``kinetik solve --init nearest``), "zero", "mid", "previous" or an array
+        (dof,) or (m, dof). With ``obstacles`` or ``self_collision=True`` (URDF robots),
         as ``kinetik solve --obstacles/--self-collision --margin``: the clearance term keeps
         ``margin`` (m), success also needs no overlap, ``Solution.min_dist`` is set, and
         ``restarts`` defaults to 100 instead of 50."""
