@@ -312,15 +312,32 @@ impl CollisionModel {
     pub fn clearance(&self, k: &Kinematics) -> Option<(f64, usize)> {
         let p = self.placed(k);
         let mut best: Option<(f64, usize)> = None;
-        for i in 0..self.pairs.len() {
-            let limit = best.map_or(f64::INFINITY, |(d, _)| d);
-            if best.is_some() && p.skips(i, limit) {
+        let consider = |i: usize, best: &mut Option<(f64, usize)>| {
+            let d = p.approach(i, best.map_or(f64::INFINITY, |(d, _)| d)).distance;
+            if best.is_none_or(|(b, _)| d < b || d.is_nan()) {
+                *best = Some((d, i));
+            }
+        };
+        // The pairs in order, skipped exactly as `skips` would skip them, but with each body's
+        // core box formed once for all its obstacle pairs (they come body by body).
+        let n = self.obstacles.len();
+        for start in (0..self.obstacle_pairs).step_by(n.max(1)) {
+            let body = p.capsule(self.pairs[start].a);
+            let core = Aabb::of_segment(&body.a, &body.b);
+            for (o, bounds) in self.obstacle_boxes.iter().enumerate() {
+                if let (Some(b), Some((limit, _))) = (bounds, best)
+                    && gap_at_least(core.gap_squared(b), limit + body.radius)
+                {
+                    continue;
+                }
+                consider(start + o, &mut best);
+            }
+        }
+        for i in self.obstacle_pairs..self.pairs.len() {
+            if best.is_some_and(|(limit, _)| p.skips(i, limit)) {
                 continue;
             }
-            let d = p.approach(i, limit).distance;
-            if best.is_none_or(|(b, _)| d < b || d.is_nan()) {
-                best = Some((d, i));
-            }
+            consider(i, &mut best);
         }
         best
     }

@@ -65,6 +65,21 @@ fn check_skips(model: &CollisionModel, k: &Kinematics, limit: f64) -> Result<(),
     Ok(())
 }
 
+/// `clearance` (the sweep that skips pairs by the smallest clearance so far) is the exhaustive
+/// minimum over every pair's exact query, value and pair (the first pair attaining it).
+fn check_clearance(model: &CollisionModel, k: &Kinematics) -> Result<(), TestCaseError> {
+    let mut want: Option<(f64, usize)> = None;
+    for i in 0..model.pairs().len() {
+        let d = model.approach(k, i).distance;
+        if want.is_none_or(|(b, _)| d < b) {
+            want = Some((d, i));
+        }
+    }
+    let got = model.clearance(k);
+    prop_assert_eq!(got.map(|(d, i)| (d.to_bits(), i)), want.map(|(d, i)| (d.to_bits(), i)));
+    Ok(())
+}
+
 /// A 5-joint spatial chain (links 0.3 m along x) with a capsule of random radius along each link.
 fn chain(radii: &[f64]) -> (Rig, Vec<Body>) {
     let rig = rigs::serial_chain(5, 0.3, false).unwrap();
@@ -129,6 +144,7 @@ proptest! {
         let mut k = Kinematics::new(rig);
         k.update(rig, &q).unwrap();
         check_skips(model, &k, limit)?;
+        check_clearance(model, &k)?;
     }
 
     /// A chain among four obstacles of random shapes and poses, self pairs on (the chain
@@ -145,6 +161,7 @@ proptest! {
         let mut k = Kinematics::new(&rig);
         k.update(&rig, &q).unwrap();
         check_skips(&model, &k, limit)?;
+        check_clearance(&model, &k)?;
     }
 
     /// The box and cylinder query stops early only when the full query is at least `above`,
