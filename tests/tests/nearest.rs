@@ -95,29 +95,60 @@ fn the_callers_start_comes_after_the_guesses_and_before_any_sample() {
 }
 
 #[test]
-fn without_restarts_only_the_first_guess_runs() {
-    let (mut p, g, cases) = panda(20, 4);
-    let q0 = p.rig().zero_pose();
-    let (mut a, mut b) = (lm(100), lm(100));
-    for (q, t) in &cases {
-        p.set_goal_target(g, *t).unwrap();
-        let guess: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
-        let want = a.solve(&p, &guess).unwrap();
-        let mut got = SolveReport::default();
-        b.solve_with_guesses(&p, &[&guess, &q0], &q0, &mut got).unwrap();
-        assert_eq!((want.q, want.iterations), (got.q, got.iterations));
+fn small_restart_caps_always_try_the_callers_start_and_keep_the_polish() {
+    // Three far guesses that one iteration cannot solve, q0 the exact solution. For every cap,
+    // q0 must be tried (so every target succeeds), after as many guesses as leave it a restart
+    // before the kept-back ones: max_restarts − polish exploring restarts, polish =
+    // clamp(max_restarts / 5, 1, 10) (docs/design.md, "Restarts").
+    let (mut p, g, cases) = panda(10, 6);
+    let far = |q: &[f64], i: usize| q.iter().map(|x| -x * 0.5 + 1.0 + 0.1 * i as f64).collect::<Vec<f64>>();
+    for cap in 0..=6usize {
+        let explore = if cap == 0 { 0 } else { cap - (cap / 5).clamp(1, 10) };
+        let mut s = Restarting::new(lm(1), RestartOptions { max_restarts: cap, ..Default::default() }, None);
+        let mut r = SolveReport::default();
+        for (q, t) in &cases {
+            p.set_goal_target(g, *t).unwrap();
+            let guesses: Vec<Vec<f64>> = (0..3).map(|i| far(q, i)).collect();
+            let refs: Vec<&[f64]> = guesses.iter().map(Vec::as_slice).collect();
+            s.solve_with_guesses(&p, &refs, q, &mut r).unwrap();
+            assert!(r.goal_errors[0].position < 1e-9, "cap {cap}: q0 was not tried");
+            assert_eq!(r.restarts, 3.min(explore), "cap {cap}: q0 should come after {} guesses", 3.min(explore));
+        }
     }
 }
 
 #[test]
-fn a_bad_callers_start_is_an_error_even_with_a_guess() {
+fn without_restarts_the_callers_start_is_the_attempt() {
+    let (mut p, g, cases) = panda(20, 4);
+    let q0 = p.rig().zero_pose();
+    let (mut a, mut b) = (lm(100), lm(100));
+    let mut c = Restarting::new(lm(100), RestartOptions::off(), None);
+    for (q, t) in &cases {
+        p.set_goal_target(g, *t).unwrap();
+        let guess: Vec<f64> = q.iter().map(|x| x + 0.05).collect();
+        let want = a.solve(&p, &q0).unwrap();
+        let mut got = SolveReport::default();
+        b.solve_with_guesses(&p, &[&guess, q], &q0, &mut got).unwrap();
+        assert_eq!((&want.q, want.iterations), (&got.q, got.iterations), "a bare solver");
+        c.solve_with_guesses(&p, &[&guess, q], &q0, &mut got).unwrap();
+        assert_eq!((&want.q, want.iterations), (&got.q, got.iterations), "no restarts");
+    }
+}
+
+#[test]
+fn a_bad_start_is_an_error_wherever_it_is() {
     let (p, _, cases) = panda(1, 5);
     let q = &cases[0].0;
+    let nan = [f64::NAN; 7];
     let mut s = Restarting::new(lm(100), RestartOptions::default(), None);
     let mut r = SolveReport::default();
-    assert!(s.solve_with_guesses(&p, &[q], &[f64::NAN; 7], &mut r).is_err());
+    assert!(s.solve_with_guesses(&p, &[q], &nan, &mut r).is_err());
     assert!(s.solve_with_guesses(&p, &[q], &[0.0; 3], &mut r).is_err());
+    // A bad later guess, though the first one solves the target at once.
+    assert!(s.solve_with_guesses(&p, &[q, &nan], q, &mut r).is_err());
+    assert!(s.solve_with_guesses(&p, &[q, &[0.0; 3]], q, &mut r).is_err());
     assert!(lm(100).solve_with_guesses(&p, &[q], &[0.0; 3], &mut r).is_err());
+    assert!(lm(100).solve_with_guesses(&p, &[&nan], q, &mut r).is_err());
 }
 
 /// The distance the search is documented to use, with the angle from nalgebra.
@@ -180,10 +211,12 @@ fn the_memory_is_bounded_and_keeps_only_usable_solutions() {
     // Capacity 3: the oldest (x = 0) gave way, so the nearest to x = 0 is x = 1.
     assert_eq!(m.len(), 3);
     assert_eq!(m.nearest(&t(-0.1)), Some(&[1.0, 0.0][..]));
-    // A non-finite solution, a wrong length or a wrong goal count is not kept.
+    // A non-finite solution or target, a wrong length or a wrong goal count is not kept.
     m.remember(&t(-0.1), &[f64::NAN, 0.0]);
     m.remember(&t(-0.1), &[0.0]);
     m.remember(&[t(-0.1)[0], t(-0.1)[0]], &[0.0, 0.0]);
+    m.remember(&[Isometry3::translation(f64::NAN, 0.0, 0.0)], &[0.0, 0.0]);
+    m.remember(&[Isometry3::translation(f64::INFINITY, 0.0, 0.0)], &[0.0, 0.0]);
     assert_eq!(m.nearest(&t(-0.1)), Some(&[1.0, 0.0][..]));
     assert!(m.nearest(&[t(0.0)[0], t(0.0)[0]]).is_none());
     m.clear();

@@ -223,10 +223,11 @@ pub(crate) struct SolveArgs {
     /// Goal type.
     #[arg(long, value_enum, default_value = "pose")]
     pub(crate) goal: GoalArg,
-    /// Initial guess: nearest (the default: the solution of the nearest earlier target among
-    /// the rows of its block of 256, then the zero pose as the first restart), zero (clipped
-    /// into the limits), mid (middle of the limits), previous (the previous row's solution,
-    /// for tracking), or a CSV file with columns q0..q{n-1} (one row, or one per target).
+    /// Initial guess: nearest (the default: the solutions of the three nearest earlier rows of
+    /// its block of 256 that succeeded, then the zero pose; with --restarts 0 or 1 the zero
+    /// pose alone), zero (clipped into the limits), mid (middle of the limits), previous (the
+    /// previous row's solution, for tracking), or a CSV file with columns q0..q{n-1} (one row,
+    /// or one per target).
     #[arg(long, default_value = "nearest")]
     pub(crate) init: String,
     /// Restarts when a solve misses the tolerances (0: none; default 50, or 100 with

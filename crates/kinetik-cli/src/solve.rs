@@ -142,8 +142,8 @@ enum Init {
     PerRow(Box<InitRows>),
     /// The previous row's solution (the first row starts from the zero pose).
     Previous(Vec<f64>),
-    /// The solution of the nearest earlier target of the row's block, then this start
-    /// (the zero pose) as the first restart.
+    /// The solutions of the nearest earlier targets of the row's block, then this start (the
+    /// zero pose).
     Nearest(Vec<f64>),
 }
 

@@ -312,6 +312,9 @@ impl<S: Solver> Solver for Restarting<S> {
         report: &mut SolveReport,
     ) -> Result<()> {
         crate::kinematics::check_q(problem.rig(), q0)?;
+        for g in guesses {
+            crate::kinematics::check_q(problem.rig(), g)?;
+        }
         self.solve_from(problem, guesses, q0, report)
     }
 }
@@ -319,7 +322,8 @@ impl<S: Solver> Solver for Restarting<S> {
 impl<S: Solver> Restarting<S> {
     /// The restarting solve: the first attempt from the first guess if there is one, else from
     /// `q0`; with guesses, the other guesses and then `q0` are the first restarts. Sampled
-    /// restarts are around `q0` in either case.
+    /// restarts are around `q0` in either case. Guesses are checked by the caller. Only as many
+    /// guesses are used as leave room for `q0` before the kept-back restarts.
     fn solve_from(
         &mut self,
         problem: &Problem,
@@ -339,6 +343,14 @@ impl<S: Solver> Restarting<S> {
                 floor: restarts.position_tolerance * restarts.position_tolerance,
             }),
         };
+        // The last restarts are kept to let the best abandoned attempts converge, should no
+        // attempt meet the tolerances (an unreachable target's closest reach lies in the best
+        // of those basins, not in the first one to stagnate).
+        let polish = if restarts.max_restarts == 0 { 0 } else { (restarts.max_restarts / 5).clamp(1, POLISH) };
+        let explore = restarts.max_restarts - polish;
+        // The guesses but the first, and then `q0`, take one exploring restart each: only as
+        // many guesses as leave room for `q0` are used (none without exploring restarts).
+        let guesses = &guesses[..guesses.len().min(explore)];
         let first = guesses.first().copied().unwrap_or(q0);
         self.inner.solve_attempt(problem, first, report, &attempt(restarts.max_restarts > 0, false))?;
         if restarts.max_restarts == 0 || restarts.is_success(report) {
@@ -357,11 +369,6 @@ impl<S: Solver> Restarting<S> {
         self.keep.clear();
         self.keep.resize(problem.dof(), false);
         let out_of_time = || self.time_budget.is_some_and(|b| started.elapsed() >= b);
-        // The last restarts are kept to let the best abandoned attempts converge, should no
-        // attempt meet the tolerances (an unreachable target's closest reach lies in the best
-        // of those basins, not in the first one to stagnate).
-        let polish = (restarts.max_restarts / 5).clamp(1, POLISH);
-        let explore = restarts.max_restarts - polish;
         let tops = &mut self.tops;
         tops.clear_candidates(problem.dof());
         tops.offer(report);
@@ -370,30 +377,31 @@ impl<S: Solver> Restarting<S> {
         // restarts (before any kept back).
         let offset = guesses.len();
         for k in 1..=offset {
-            if used == restarts.max_restarts || restarts.is_success(report) || out_of_time() {
+            if restarts.is_success(report) || out_of_time() {
                 break;
             }
-            used += 1;
+            used += 1; // ≤ offset ≤ explore < max_restarts: restarts remain
             match guesses.get(k) {
                 Some(g) => {
-                    crate::kinematics::check_q(problem.rig(), g)?;
                     q_start.copy_from_slice(g);
                     problem.bounds().project(q_start);
                 }
                 None => q_start.copy_from_slice(q_base),
             }
-            self.inner.solve_attempt(problem, q_start, scratch, &attempt(used < restarts.max_restarts, true))?;
+            self.inner.solve_attempt(problem, q_start, scratch, &attempt(true, true))?;
             tops.offer(scratch);
             totals.absorb(restarts, scratch, report);
         }
         let keep = &mut self.keep;
         while used < explore && !restarts.is_success(report) && !out_of_time() {
             used += 1;
-            restart_start(restarts.order, used - offset.min(used - 1), q_base, problem.bounds(), &mut rng, q_start);
+            // The k-th sampled restart (k from 1), whatever came before it.
+            let k = used - offset.min(used - 1);
+            restart_start(restarts.order, k, q_base, problem.bounds(), &mut rng, q_start);
             // Two restarts in three are limb-wise: the best attempt's parameters that only the
             // goals it met depend on are kept, the rest start afresh (a humanoid whose one foot
             // missed keeps its hands and other foot); the third is a fresh start throughout.
-            if used % 3 != 0 {
+            if !k.is_multiple_of(3) {
                 keep_met_limbs(problem, restarts, report, keep, q_start);
             }
             self.inner.solve_attempt(problem, q_start, scratch, &attempt(true, true))?;

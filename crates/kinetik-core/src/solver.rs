@@ -42,9 +42,12 @@ pub trait Solver {
 
     /// Solves `problem` from the guesses first, in order, and then from `q0`: guesses that may
     /// be good (the solutions of nearby targets) without giving up the caller's own start.
-    /// [`Restarting`](crate::Restarting) makes the other guesses and `q0` its first restarts
-    /// and samples the rest around `q0` as usual, all within `max_restarts`. A solver without
-    /// restarts has only the one attempt, from the first guess (the default; `q0` with none).
+    /// [`Restarting`](crate::Restarting) runs the first guess as its first attempt and the
+    /// other guesses and `q0` as its first restarts, then samples the rest around `q0` as
+    /// usual, all within `max_restarts`; it uses only as many guesses as leave `q0` a restart
+    /// before the kept-back ones, so `q0` is always tried. A solver without restarts (the
+    /// default) has one attempt, from `q0`: the guesses are checked, not used. `Err` as for
+    /// [`solve_into`](Self::solve_into), for `q0` or any guess.
     fn solve_with_guesses(
         &mut self,
         problem: &Problem,
@@ -52,8 +55,10 @@ pub trait Solver {
         q0: &[f64],
         report: &mut SolveReport,
     ) -> Result<()> {
-        crate::kinematics::check_q(problem.rig(), q0)?;
-        self.solve_into(problem, guesses.first().copied().unwrap_or(q0), report)
+        for g in guesses {
+            crate::kinematics::check_q(problem.rig(), g)?;
+        }
+        self.solve_into(problem, q0, report)
     }
 
     /// Like [`solve_into`](Self::solve_into), returning a fresh report.

@@ -281,7 +281,7 @@ fn frame(row: &[f64], c: usize, pose: bool, at: &str) -> PyResult<Isometry3<f64>
 
 /// The starts of a solve.
 enum Init {
-    /// As `kinetik solve --init nearest`: the nearest earlier row's solution, then this start.
+    /// As `kinetik solve --init nearest`: the nearest earlier rows' solutions, then this start.
     Nearest(Vec<f64>),
     Fixed(Vec<f64>),
     PerRow(Vec<Vec<f64>>),
@@ -358,8 +358,7 @@ impl Job {
             p.set_regularization_reference(*id, q0).map_err(|e| e.to_string())?;
         }
         let t0 = Instant::now();
-        s.solve_with_guesses(p, guesses, q0, report)
-        .map_err(|e| e.to_string())?;
+        s.solve_with_guesses(p, guesses, q0, report).map_err(|e| e.to_string())?;
         let solve_ns = t0.elapsed().as_nanos() as u64;
         let errs: Vec<(f64, f64)> =
             report.goal_errors.iter().map(|e| (e.position, if self.pose { e.rotation } else { 0.0 })).collect();
@@ -751,7 +750,11 @@ impl Robot {
                     "zero" => Init::Fixed(self.rig.zero_pose()),
                     "mid" => Init::Fixed(self.rig.mid_pose()),
                     "previous" => Init::Previous,
-                    o => return Err(err(format!("init: `{o}` is not \"nearest\", \"zero\", \"mid\", \"previous\" or an array"))),
+                    o => {
+                        return Err(err(format!(
+                            "init: `{o}` is not \"nearest\", \"zero\", \"mid\", \"previous\" or an array"
+                        )));
+                    }
                 },
                 Err(_) => {
                     let a: PyArrayLikeDyn<'py, f64, AllowTypeChange> = v.extract()?;

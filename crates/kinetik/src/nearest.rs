@@ -4,9 +4,9 @@
 //! target starts from the solution of the nearest target solved before it: a nearby solution
 //! is usually in the basin of a solution of the new target, and in clutter it is on a branch
 //! that clears the obstacles, which a sampled restart finds only after several tries
-//! (docs/design.md, "Nearest starts", has the measurements). The caller's own start stays the
-//! first restart ([`Solver::solve_with_guess`](crate::Solver::solve_with_guess)), so a target
-//! the guess does not suit costs one attempt more, not its success.
+//! (docs/design.md, "Nearest starts", has the measurements). The caller's own start is still
+//! tried, right after the guesses ([`Solver::solve_with_guesses`](crate::Solver::solve_with_guesses)),
+//! so a target the guesses do not suit costs a few attempts more, not its success.
 //!
 //! The memory is bounded (the oldest entry gives way when it is full) and allocates nothing
 //! after [`NearestSolutions::new`]; the search is a linear scan, cheap next to a solve at the
@@ -71,9 +71,18 @@ impl NearestSolutions {
     }
 
     /// Keeps `q` as the solution for `targets` (one per goal). Ignored when the lengths do not
-    /// match the memory's, or a value is not finite (so a bad row never becomes a start).
+    /// match the memory's, or a value of either is not finite (so a bad row never becomes a
+    /// start, and no distance is NaN).
     pub fn remember(&mut self, targets: &[Isometry3<f64>], q: &[f64]) {
-        if targets.len() != self.goals || q.len() != self.dof || !q.iter().all(|x| x.is_finite()) {
+        let finite = |t: &Isometry3<f64>| {
+            let r = t.rotation.quaternion();
+            t.translation.vector.iter().chain([r.w, r.i, r.j, r.k].iter()).all(|x| x.is_finite())
+        };
+        if targets.len() != self.goals
+            || q.len() != self.dof
+            || !q.iter().all(|x| x.is_finite())
+            || !targets.iter().all(finite)
+        {
             return;
         }
         let k = self.next;
@@ -95,7 +104,7 @@ impl NearestSolutions {
     }
 
     /// The remembered solutions whose targets lie nearest `targets`, nearest first, into `out`
-    /// (as many as fit); returns how many were written.
+    /// (as many as fit, up to 8); returns how many were written.
     pub fn nearest_into<'a>(&'a self, targets: &[Isometry3<f64>], out: &mut [&'a [f64]]) -> usize {
         const K: usize = 8;
         if targets.len() != self.goals || out.is_empty() {
@@ -137,10 +146,10 @@ impl NearestSolutions {
 /// so that the results do not depend on how many threads share the blocks out.
 pub const BLOCK: usize = 256;
 
-/// How many nearest solutions [`map_nearest`] offers a row.
+/// How many nearest solutions `map_nearest` offers a row.
 pub const GUESSES: usize = 3;
 
-/// The starts a row is given by [`map_nearest`].
+/// The starts a row is given by `map_nearest`.
 #[derive(Debug, Clone, Copy)]
 pub struct Guess<'a> {
     starts: [&'a [f64]; GUESSES],
@@ -161,7 +170,8 @@ impl<'a> Guess<'a> {
 /// the solution of the nearest earlier row of its [`BLOCK`] as a [`Guess`]. `init` makes each
 /// thread's state, `solve` solves row `i` from its guess, and `solved` returns a row's solution
 /// if it succeeded (only those are remembered). Results are in row order, the same on any
-/// number of threads; the first error (in row order) is returned instead.
+/// number of threads; the first error (in row order) is returned instead. A batch of at most
+/// one block runs on one thread whatever `threads` says: its rows depend on each other.
 #[cfg(feature = "parallel")]
 pub fn map_nearest<S, R: Send, E: Send>(
     targets: &[Vec<Isometry3<f64>>],
