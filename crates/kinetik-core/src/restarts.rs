@@ -361,7 +361,7 @@ impl<S: Solver> Restarting<S> {
         let mut rng = SplitMix64::new(restarts.seed);
         let (scratch, q_start, q_base) = (&mut self.scratch, &mut self.q_start, &mut self.q_base);
         q_base.clear();
-        q_base.extend_from_slice(q0); // checked by the first attempt
+        q_base.extend_from_slice(q0); // checked by the first attempt, or with the guesses
         problem.bounds().project(q_base);
         q_start.clear();
         q_start.resize(problem.dof(), 0.0);

@@ -160,14 +160,15 @@ pub struct Guess<'a> {
 
 impl<'a> Guess<'a> {
     /// The solutions of the nearest earlier targets of the block that succeeded, nearest first
-    /// (none for a block's first rows).
+    /// (fewer than [`GUESSES`] near a block's start, none for its first row).
     pub fn starts(&self) -> &[&'a [f64]] {
         &self.starts[..self.len]
     }
 }
 
 /// Solves every row of `targets` (one isometry per goal) on `threads` threads, each row given
-/// the solution of the nearest earlier row of its [`BLOCK`] as a [`Guess`]. `init` makes each
+/// the solutions of the [`GUESSES`] nearest earlier rows of its [`BLOCK`] that succeeded, as a
+/// [`Guess`]. `init` makes each
 /// thread's state, `solve` solves row `i` from its guess, and `solved` returns a row's solution
 /// if it succeeded (only those are remembered). Results are in row order, the same on any
 /// number of threads; the first error (in row order) is returned instead. A batch of at most
