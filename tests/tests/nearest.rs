@@ -174,18 +174,24 @@ fn pose(v: &[f64]) -> Isometry3<f64> {
 proptest! {
     #[test]
     fn the_search_returns_the_nearest_in_order(
-        entries in prop::collection::vec(prop::collection::vec(-1.0f64..1.0, 12), 1..40),
+        entries in prop::collection::vec(prop::collection::vec(-1.0f64..1.0, 12), 1..150),
         query in prop::collection::vec(-1.0f64..1.0, 12),
         with_rotation in any::<bool>(),
+        goals in 1usize..=2,
     ) {
-        let mut m = NearestSolutions::new(2, 1, 64, with_rotation);
-        let targets: Vec<Vec<Isometry3<f64>>> = entries.iter().map(|e| vec![pose(&e[..6]), pose(&e[6..])]).collect();
+        // Capacity 100 under up to 150 entries: the scan runs over several of its chunks, and
+        // the oldest entries give way (the reference keeps only the last 100).
+        const CAPACITY: usize = 100;
+        let mut m = NearestSolutions::new(goals, 1, CAPACITY, with_rotation);
+        let split = |e: &[f64]| -> Vec<Isometry3<f64>> { (0..goals).map(|g| pose(&e[g * 6..][..6])).collect() };
+        let targets: Vec<Vec<Isometry3<f64>>> = entries.iter().map(|e| split(e)).collect();
         for (i, t) in targets.iter().enumerate() {
             m.remember(t, &[i as f64]);
         }
-        let q = vec![pose(&query[..6]), pose(&query[6..])];
+        let q = split(&query);
+        let kept = targets.len().saturating_sub(CAPACITY);
         let mut want: Vec<(f64, usize)> =
-            targets.iter().enumerate().map(|(i, t)| (reference_distance(&q, t, with_rotation), i)).collect();
+            targets.iter().enumerate().skip(kept).map(|(i, t)| (reference_distance(&q, t, with_rotation), i)).collect();
         want.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut out = [&[][..]; 3];
         let n = m.nearest_into(&q, &mut out);

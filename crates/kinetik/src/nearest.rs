@@ -28,7 +28,9 @@ pub struct NearestSolutions {
     dof: usize,
     capacity: usize,
     rotation_length: f64,
-    /// Per entry, per goal: x, y, z, qw, qx, qy, qz.
+    /// Per goal, per component (x, y, z, qw, qx, qy, qz), per entry: a column of `capacity`
+    /// values for each of the `7 · goals` components, so the scan runs down columns (and the
+    /// compiler can vectorise it).
     poses: Vec<f64>,
     /// Per entry: the solution.
     qs: Vec<f64>,
@@ -87,9 +89,11 @@ impl NearestSolutions {
         }
         let k = self.next;
         for (g, t) in targets.iter().enumerate() {
-            let p = &mut self.poses[(k * self.goals + g) * 7..][..7];
             let r = t.rotation.quaternion();
-            p.copy_from_slice(&[t.translation.x, t.translation.y, t.translation.z, r.w, r.i, r.j, r.k]);
+            let values = [t.translation.x, t.translation.y, t.translation.z, r.w, r.i, r.j, r.k];
+            for (c, v) in values.into_iter().enumerate() {
+                self.poses[(g * 7 + c) * self.capacity + k] = v;
+            }
         }
         self.qs[k * self.dof..][..self.dof].copy_from_slice(q);
         self.next = (k + 1) % self.capacity;
@@ -115,16 +119,7 @@ impl NearestSolutions {
         // The `want` best so far, sorted by distance (insertion into a short array).
         let mut best = [(f64::INFINITY, 0usize); K];
         let mut found = 0;
-        for k in 0..self.len {
-            let mut d = 0.0;
-            for (g, t) in targets.iter().enumerate() {
-                let p = &self.poses[(k * self.goals + g) * 7..][..7];
-                let r = t.rotation.quaternion();
-                let (dx, dy, dz) = (t.translation.x - p[0], t.translation.y - p[1], t.translation.z - p[2]);
-                // |⟨q, q'⟩| = cos(θ/2), and 1 − cos(θ/2) = 2 sin²(θ/4): 16 sin²(θ/4) is 8(1 − |⟨q, q'⟩|).
-                let c = (r.w * p[3] + r.i * p[4] + r.j * p[5] + r.k * p[6]).abs().min(1.0);
-                d += dx * dx + dy * dy + dz * dz + l2 * 0.5 * (1.0 - c);
-            }
+        let mut consider = |k: usize, d: f64| {
             if found < want || d < best[want - 1].0 {
                 let mut i = found.min(want - 1);
                 while i > 0 && best[i - 1].0 > d {
@@ -134,6 +129,34 @@ impl NearestSolutions {
                 best[i] = (d, k);
                 found = (found + 1).min(want);
             }
+        };
+        // The distances of a chunk of entries, a goal at a time (the sum over goals in goal
+        // order, each goal's share in one expression, as the docs' formula reads). For unit
+        // quaternions |⟨q, q'⟩| = cos(θ/2), and 1 − cos(θ/2) = 2 sin²(θ/4): 16 sin²(θ/4) is
+        // 8(1 − |⟨q, q'⟩|).
+        const CHUNK: usize = 64;
+        let mut d = [0.0f64; CHUNK];
+        let column =
+            |g: usize, c: usize, start: usize, m: usize| &self.poses[(g * 7 + c) * self.capacity + start..][..m];
+        let mut start = 0;
+        while start < self.len {
+            let m = CHUNK.min(self.len - start);
+            let d = &mut d[..m];
+            d.fill(0.0);
+            for (g, t) in targets.iter().enumerate() {
+                let r = t.rotation.quaternion();
+                let (tx, ty, tz) = (t.translation.x, t.translation.y, t.translation.z);
+                let [x, y, z, w, i, j, k] = std::array::from_fn(|c| column(g, c, start, m));
+                for e in 0..m {
+                    let (dx, dy, dz) = (tx - x[e], ty - y[e], tz - z[e]);
+                    let c = (r.w * w[e] + r.i * i[e] + r.j * j[e] + r.k * k[e]).abs().min(1.0);
+                    d[e] += dx * dx + dy * dy + dz * dz + l2 * 0.5 * (1.0 - c);
+                }
+            }
+            for (e, &de) in d.iter().enumerate() {
+                consider(start + e, de);
+            }
+            start += m;
         }
         for (o, &(_, k)) in out.iter_mut().zip(&best[..found]) {
             *o = &self.qs[k * self.dof..][..self.dof];
