@@ -226,6 +226,10 @@ impl Term for Constant {
     fn inactive_above(&self) -> Option<f64> {
         self.inactive_above
     }
+    // Constant, so the same a turn away: the goals' angles wrap as they do without the term.
+    fn turn_periodic(&self) -> bool {
+        true
+    }
     fn evaluate(&self, _: &EvalContext<'_>, r: &mut [f64], _: Option<&mut DMatrixViewMut<'_, f64>>) {
         r[0] = self.residual;
     }

@@ -96,6 +96,11 @@ impl Term for ClearanceTerm {
         true
     }
 
+    /// Clearances read link frames only.
+    fn turn_periodic(&self) -> bool {
+        true
+    }
+
     fn slack(&self, ctx: &EvalContext<'_>) -> Option<Slack> {
         self.model.clearance(ctx.kinematics).map(|(value, at)| Slack { value, at })
     }

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector, Isometry3};
 
 use crate::error::{Error, Result};
 use crate::kinematics::{Kinematics, check_q};
-use crate::rig::Rig;
+use crate::rig::{JointKind, Rig};
 use crate::terms::{EvalContext, Goal, GoalError, Regularization, Slack, Term};
 
 /// Id of a goal in a [`Problem`].
@@ -50,17 +50,89 @@ enum Block {
 }
 
 /// Hard box constraints `lower ≤ θ ≤ upper` (eq. 24). Infinite ends are unbounded.
+///
+/// A revolute joint's own angle whose range spans a whole turn (2π) or more *wraps* in a
+/// problem whose every term is the same at θ and θ ± 2π (goals and clearances, which read
+/// forward kinematics only): every pose of that joint has an angle in the range, so the box
+/// does not stop a step there; [`project`](Self::project) brings the angle back into the
+/// range by whole turns instead of clamping it, which changes no term. A solve then never
+/// stalls against such a limit (a UR5's elbow at ±π), and its answer is still within the
+/// limits (docs/design.md, "Whole turns").
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bounds {
     lower: Vec<f64>,
     upper: Vec<f64>,
+    /// Per parameter: a revolute joint's own angle that no other joint follows (forward
+    /// kinematics is the same at θ and θ ± 2π).
+    turns: Vec<bool>,
+    /// Whether the parameters that can wrap do (the problem's terms allow it).
+    wrapping: bool,
+    /// Per parameter: whether it wraps (`turns`, `wrapping`, and a range of a turn or more).
+    wraps: Vec<bool>,
+    /// Whether any parameter wraps (else [`project`](Self::project) only clamps).
+    any_wraps: bool,
+}
+
+/// `x` brought into `[lower, upper]` by whole turns, for a range of at least 2π (then clamped,
+/// for rounding); a non-finite `x` is clamped.
+#[inline]
+fn wrap_into(x: f64, lower: f64, upper: f64) -> f64 {
+    use std::f64::consts::TAU;
+    let y = if !x.is_finite() {
+        x
+    } else if x < lower {
+        x + TAU * ((lower - x) / TAU).ceil()
+    } else if x > upper {
+        x - TAU * ((x - upper) / TAU).ceil()
+    } else {
+        return x;
+    };
+    y.clamp(lower, upper)
 }
 
 impl Bounds {
-    /// The rig's joint limits.
+    /// The rig's joint limits; angles wrap where they can (see [`Bounds`]) until
+    /// [`set_wrapping`](Self::set_wrapping) says otherwise.
     pub fn from_rig(rig: &Rig) -> Self {
         let (lower, upper) = rig.limits().iter().map(|l| (l.lower, l.upper)).unzip();
-        Bounds { lower, upper }
+        let mut turns = vec![false; rig.dof()];
+        for j in rig.joints() {
+            if let (crate::Actuation::Dof(d), JointKind::Revolute { .. }) = (j.actuation, j.kind) {
+                turns[d] = true;
+            }
+        }
+        // A joint that follows another's angle times a ratio is not periodic in it.
+        for j in rig.joints() {
+            if let crate::Actuation::Mimic { dof, .. } = j.actuation {
+                turns[dof] = false;
+            }
+        }
+        let mut b = Bounds { lower, upper, wraps: vec![false; turns.len()], turns, wrapping: true, any_wraps: false };
+        b.refresh();
+        b
+    }
+
+    /// Recomputes which parameters wrap (after the limits or `wrapping` changed).
+    fn refresh(&mut self) {
+        for (i, w) in self.wraps.iter_mut().enumerate() {
+            let (l, u) = (self.lower[i], self.upper[i]);
+            *w = self.wrapping && self.turns[i] && l.is_finite() && u.is_finite() && u - l >= std::f64::consts::TAU;
+        }
+        self.any_wraps = self.wraps.iter().any(|&w| w);
+    }
+
+    /// Whether angles that can wrap do (see [`Bounds`]). [`Problem`] turns it off when a term
+    /// that is not the same at θ and θ ± 2π is added (a regulariser or a prior: they measure
+    /// the angle itself), or when asked to ([`Problem::set_wrapping`]).
+    pub fn set_wrapping(&mut self, on: bool) {
+        self.wrapping = on;
+        self.refresh();
+    }
+
+    /// Whether parameter `i` wraps (see [`Bounds`]).
+    #[inline]
+    pub fn wraps(&self, i: usize) -> bool {
+        self.wraps.get(i).copied().unwrap_or(false)
     }
 
     /// Lower bounds.
@@ -73,11 +145,29 @@ impl Bounds {
         &self.upper
     }
 
-    /// Clamps `q` into the box, in place.
+    /// The interval a step of parameter `i` must stay in: its bounds, or the whole line where
+    /// it [wraps](Self::wraps).
+    #[inline]
+    pub fn step_range(&self, i: usize) -> (f64, f64) {
+        if self.any_wraps && self.wraps[i] {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        } else {
+            (self.lower[i], self.upper[i])
+        }
+    }
+
+    /// Brings `q` into the box, in place: clamped, or by whole turns where a parameter
+    /// [wraps](Self::wraps).
     #[inline]
     pub fn project(&self, q: &mut [f64]) {
-        for ((x, l), u) in q.iter_mut().zip(&self.lower).zip(&self.upper) {
-            *x = x.clamp(*l, *u);
+        if !self.any_wraps {
+            for ((x, l), u) in q.iter_mut().zip(&self.lower).zip(&self.upper) {
+                *x = x.clamp(*l, *u);
+            }
+            return;
+        }
+        for (((x, l), u), &w) in q.iter_mut().zip(&self.lower).zip(&self.upper).zip(&self.wraps) {
+            *x = if w { wrap_into(*x, *l, *u) } else { x.clamp(*l, *u) };
         }
     }
 
@@ -241,6 +331,8 @@ pub struct Problem {
     required: Vec<usize>,
     rows: usize,
     bounds: Bounds,
+    /// Whether angles should wrap where the terms allow ([`set_wrapping`](Self::set_wrapping)).
+    wrap_wanted: bool,
     structure: RowStructure,
     /// The joints FK computes for this problem's terms (every joint if a term does not list
     /// the links it reads): see [`Term::links`].
@@ -260,6 +352,7 @@ impl Problem {
             required: Vec::new(),
             rows: 0,
             bounds,
+            wrap_wanted: true,
             structure: RowStructure::default(),
             plan: Kinematics::for_links(&rig, []),
             rig,
@@ -364,6 +457,7 @@ impl Problem {
         }
         self.bounds.lower[dof] = lower;
         self.bounds.upper[dof] = upper;
+        self.bounds.refresh();
         Ok(())
     }
 
@@ -371,6 +465,15 @@ impl Problem {
     pub fn clear_bounds(&mut self) {
         self.bounds.lower.fill(f64::NEG_INFINITY);
         self.bounds.upper.fill(f64::INFINITY);
+        self.bounds.refresh();
+    }
+
+    /// Whether angles whose range spans a whole turn wrap (see [`Bounds`]): on by default, and
+    /// only while every term is the same at θ and θ ± 2π ([`Term::turn_periodic`]). Off, every
+    /// limit clamps, as for other parameters.
+    pub fn set_wrapping(&mut self, on: bool) {
+        self.wrap_wanted = on;
+        self.bounds.set_wrapping(on && self.terms().all(|t| t.turn_periodic()));
     }
 
     /// Validates a term and appends its rows to the layout.
@@ -388,6 +491,11 @@ impl Problem {
         self.offsets.push(self.rows);
         self.structure.push(dim, diagonal, columns);
         self.rows += dim;
+        if !term.turn_periodic() {
+            // A term that measures the angle itself (a regulariser, a prior) is not the same a
+            // turn away: angles clamp at their limits from now on.
+            self.bounds.set_wrapping(false);
+        }
         Ok(())
     }
 

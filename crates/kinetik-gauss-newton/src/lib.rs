@@ -113,7 +113,9 @@ impl StepRule for GaussNewtonOptions {
                 b.trial[i] = b.q[i] + alpha * b.ne.step[i];
             }
             bounds.project(&mut b.trial);
-            let dir: f64 = (0..b.q.len()).map(|i| b.ne.g[i] * (b.trial[i] - b.q[i])).sum();
+            // The path's move; a wrapped angle moved by its step, not by the whole turns.
+            let moved = |i: usize| if bounds.wraps(i) { alpha * b.ne.step[i] } else { b.trial[i] - b.q[i] };
+            let dir: f64 = (0..b.q.len()).map(|i| b.ne.g[i] * moved(i)).sum();
             let ft = b.evaluate_trial(p);
             // ∇f = 2g, so the Armijo condition reads f(θ(α)) ≤ f + c₁·2gᵀ(θ(α) − θ).
             if ft.is_finite() && ft < f && ft <= f + self.armijo * 2.0 * dir {

@@ -213,8 +213,11 @@ impl StepRule for LmOptions {
             }
             bounds.project(&mut b.trial);
             for i in 0..b.q.len() {
-                // Reuse `step` to hold the projected step s = trial − q for the model.
-                b.ne.step[i] = b.trial[i] - b.q[i];
+                // Reuse `step` to hold the projected step s = trial − q for the model (a wrapped
+                // angle keeps its step: the whole turns change no term).
+                if !bounds.wraps(i) {
+                    b.ne.step[i] = b.trial[i] - b.q[i];
+                }
             }
             let ft = b.evaluate_trial(p);
             let decreased = ft.is_finite() && ft < f;

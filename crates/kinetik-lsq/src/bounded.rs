@@ -12,11 +12,12 @@ impl NormalEquations {
     /// (`∇f = 2g` with active components zeroed): 0 at a constrained stationary point.
     pub fn update_active_set(&mut self, q: &[f64], bounds: &Bounds) -> f64 {
         let n = q.len();
-        let (lower, upper) = (&bounds.lower()[..n], &bounds.upper()[..n]);
         let (g, active) = (&self.g.as_slice()[..n], &mut self.active[..n]);
         let mut pg = 0.0f64;
         for i in 0..n {
-            let (qi, gi, l, u) = (q[i], g[i], lower[i], upper[i]);
+            // An angle that wraps is never held at a bound (`Bounds::step_range`).
+            let (l, u) = bounds.step_range(i);
+            let (qi, gi) = (q[i], g[i]);
             let fixed = (qi <= l && gi > 0.0) || (qi >= u && gi < 0.0) || l == u;
             active[i] = fixed;
             if !fixed {
@@ -80,7 +81,7 @@ impl NormalEquations {
                 if self.active[i] || self.pinned[i] {
                     continue;
                 }
-                let (l, u) = (bounds.lower()[i], bounds.upper()[i]);
+                let (l, u) = bounds.step_range(i);
                 let t = qi + self.step[i];
                 if t < l || t > u {
                     self.pinned[i] = true;

@@ -262,6 +262,11 @@ impl Term for Goal {
         Some(std::slice::from_ref(&self.link))
     }
 
+    /// A goal reads its link's frame only.
+    fn turn_periodic(&self) -> bool {
+        true
+    }
+
     fn validate(&self, rig: &Rig) -> Result<()> {
         rig.check_link(self.link)?;
         check_isometry("goal target", &self.target)?;

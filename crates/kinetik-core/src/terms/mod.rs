@@ -76,6 +76,15 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
         if self.uses_kinematics() { None } else { Some(&[]) }
     }
 
+    /// Whether the residual is the same at θ and at θ with a revolute joint's angle a whole turn
+    /// (2π) away: true of a term computed from link frames alone (goals, clearances), false of
+    /// one that measures the angles themselves (a regulariser, a prior). While every term of a
+    /// problem says `true`, angles whose range spans a turn wrap instead of stopping at their
+    /// limits ([`Bounds`](crate::Bounds)). Default `false`, which is always safe.
+    fn turn_periodic(&self) -> bool {
+        false
+    }
+
     /// Whether the rows are structurally diagonal: exactly n rows, row i depending on θᵢ alone
     /// (so its Jacobian is diagonal). Solvers then form `JᵀJ` from the other rows plus a
     /// diagonal ([`RowStructure`](crate::RowStructure)). Default `false`; a term that says
