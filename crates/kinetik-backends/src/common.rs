@@ -58,7 +58,8 @@ pub(crate) fn penalty_cost(bounds: &Bounds, weight: f64, q: &[f64]) -> f64 {
     q.iter().enumerate().map(|(i, &x)| penalty_row(bounds, weight, i, x).0.powi(2)).sum()
 }
 
-/// The end of a backend's solve: clamps `q` into the bounds (recording it in `log`) and finishes
+/// The end of a backend's solve: brings `q` into the bounds (recording it in `log`; an angle that
+/// wraps goes by whole turns, `Bounds::project`) and finishes
 /// `report` there, never with a point worse than `start`.
 pub(crate) fn finish_clamped(
     problem: &Problem,

@@ -148,7 +148,7 @@ pub trait Method {
     /// for this same problem in the same solve ([`Attempt::repeat`]), so the scratch fits.
     fn prepare(&mut self, problem: &Problem, repeat: bool) -> Result<()>;
 
-    /// The buffer the driver writes the checked start, clamped into the bounds, into.
+    /// The buffer the driver writes the checked start, brought into the bounds, into.
     fn start_point(&mut self) -> &mut Vec<f64>;
 
     /// Makes that start the current point and computes its link frames (into
@@ -395,7 +395,7 @@ fn restart_here<M: Method + ?Sized>(method: &mut M, scratch: &mut Vec<f64>, prob
     restart_at(method, scratch, problem);
 }
 
-/// Makes `q`, clamped into the bounds, the method's start (frames included).
+/// Makes `q`, brought into the bounds ([`Bounds::project`](crate::Bounds::project)), the method's start (frames included).
 fn restart_at<M: Method + ?Sized>(method: &mut M, q: &[f64], problem: &Problem) {
     let start = method.start_point();
     start.clear();

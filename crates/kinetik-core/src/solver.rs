@@ -17,7 +17,7 @@ pub trait Solver {
     /// A short, stable name (`"lm"`, `"ccd"`, ...).
     fn name(&self) -> &'static str;
 
-    /// Solves `problem` from `q0` (clamped into the bounds first), writing into `report`.
+    /// Solves `problem` from `q0` (brought into the bounds first), writing into `report`.
     ///
     /// Reusing `report` (and the solver) across calls avoids all allocation once their buffers
     /// have grown. `Err` only for setup mistakes: wrong `q0` length, non-finite `q0`, an empty
@@ -69,7 +69,7 @@ pub trait Solver {
     }
 }
 
-/// Clamps a copy of `q0` into the problem's bounds after checking it, into `q` (reused).
+/// Brings a copy of `q0` into the problem's bounds ([`Bounds::project`](crate::Bounds::project)) after checking it, into `q` (reused).
 pub fn initial_point(problem: &Problem, q0: &[f64], q: &mut Vec<f64>) -> Result<()> {
     crate::kinematics::check_q(problem.rig(), q0)?;
     q.clear();

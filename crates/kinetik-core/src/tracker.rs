@@ -41,7 +41,7 @@ pub struct Tracker<S> {
 }
 
 impl<S: Solver> Tracker<S> {
-    /// Tracks `problem` with `solver` from the pose `q0` (clamped into the bounds), adding the
+    /// Tracks `problem` with `solver` from the pose `q0` (brought into the bounds), adding the
     /// regulariser `ε‖θ − θ_old‖²` with ε = `smoothing` (none if 0). A small ε (1e-4 to 1e-2)
     /// trades a little accuracy for continuity; see `docs/design.md` ("Tracking").
     pub fn new(mut problem: Problem, solver: S, q0: &[f64], smoothing: f64) -> Result<Self> {
