@@ -8,7 +8,7 @@ use kinetik::nalgebra::{Isometry3, Vector3};
 use kinetik::sampling::{SplitMix64, sample_within};
 use kinetik::{
     Goal, JointKind, JointSpec, Problem, Regularization, RestartOptions, RigBuilder, SolveReport, SolverConfig,
-    SolverKind, rigs,
+    SolverKind, Tracker, rigs,
 };
 use proptest::prelude::*;
 
@@ -132,4 +132,78 @@ fn wrapping_angles_widens_lm_and_gauss_newtons_basin_on_the_ur5() {
     assert!(on >= off + 50 && on >= 240, "LM: {on} of 300 with wrapping, {off} without");
     let (on, off) = (successes(SolverKind::GaussNewton, true), successes(SolverKind::GaussNewton, false));
     assert!(on >= off + 100, "Gauss-Newton: {on} of 300 with wrapping, {off} without");
+}
+
+/// One revolute joint about z, limits ±π, a tip 0.5 m out along x: its pose fixes the angle.
+fn dial() -> (kinetik::Rig, kinetik::LinkId) {
+    let rig = RigBuilder::new("base")
+        .joint(JointSpec::new("dial", "base", "arm", JointKind::revolute(Vector3::z())).limits(-PI, PI))
+        .joint(JointSpec::new("tip", "arm", "tip", JointKind::Fixed).origin(Isometry3::translation(0.5, 0.0, 0.0)))
+        .build()
+        .unwrap();
+    let tip = rig.link_id("tip").unwrap();
+    (rig, tip)
+}
+
+/// Regression (review of the change): a `Tracker` without smoothing has goals only, so its
+/// angles wrapped, and a target crossing the limit made the warm solve jump a whole turn between
+/// frames (3.13 → −3.08 rad). A tracked joint's warm solve stops at its limit instead.
+#[test]
+fn a_tracker_never_jumps_a_turn() {
+    let (rig, tip) = dial();
+    let mut p = Problem::new(rig.clone());
+    let g = p.add_goal(Goal::pose(tip, Isometry3::identity())).unwrap();
+    // Without restarts: a sampled restart may land on the other side on its own (as before the
+    // change); the warm solve itself must not cross.
+    let restarts = RestartOptions { max_restarts: 0, ..Default::default() };
+    let solver = SolverKind::Lm.build(&SolverConfig { options: None, restarts }).unwrap();
+    let mut t = Tracker::new(p, solver, &[3.0], 0.0).unwrap();
+    assert!(!t.problem().bounds().wraps(0));
+    let mut last = t.q()[0];
+    for k in 0..8 {
+        let a = 3.0 + 0.05 * k as f64;
+        t.set_target(g, kinetik::kinematics::link_pose(&rig, tip, &[a]).unwrap()).unwrap();
+        let q = t.step().unwrap().q[0];
+        assert!((q - last).abs() < 0.1, "frame {k}: {last} → {q}");
+        assert!((-PI..=PI).contains(&q));
+        last = q;
+    }
+    // Past π the target is out of reach for the joint: it rests on the limit.
+    assert!((last - PI).abs() < 1e-9, "ended at {last}");
+}
+
+/// The history's step norm is the move taken, less whole turns: a step across the seam at ±π
+/// records its length (about 0.1 rad), not 2π less it (review of the change).
+#[test]
+fn the_step_norm_across_the_seam_is_the_move() {
+    let (rig, tip) = dial();
+    let mut p = Problem::new(rig.clone());
+    p.add_goal(Goal::pose(tip, kinetik::kinematics::link_pose(&rig, tip, &[-3.1]).unwrap())).unwrap();
+    assert!(p.bounds().wraps(0));
+    let options = kinetik::SolverOptions { record_history: true, ..Default::default() };
+    let restarts = RestartOptions { max_restarts: 0, ..Default::default() };
+    let mut s = SolverKind::Lm.build(&SolverConfig { options: Some(options), restarts }).unwrap();
+    let mut r = SolveReport::default();
+    s.solve_into(&p, &[3.1], &mut r).unwrap();
+    // The answer is −3.1, reached across π (3.1 + 0.083 ≡ −3.1).
+    assert!((r.q[0] + 3.1).abs() < 1e-4, "{:?}", r.q);
+    assert!(!r.history.is_empty());
+    let total: f64 = r.history.iter().filter(|h| h.accepted).map(|h| h.step_norm).sum();
+    assert!(total < 0.2, "steps {:?}", r.history.iter().map(|h| h.step_norm).collect::<Vec<_>>());
+}
+
+/// Limits written ±3.14159 (short of π by 2.7e-6) still wrap; ±3.14 do not.
+#[test]
+#[allow(clippy::approx_constant)] // the limits as URDF files write them
+fn limits_written_a_little_short_of_pi_wrap() {
+    let (rig, tip) = dial();
+    let mut p = Problem::new(rig);
+    p.add_goal(Goal::pose(tip, Isometry3::identity())).unwrap();
+    p.set_bounds(0, -3.14159, 3.14159).unwrap();
+    assert!(p.bounds().wraps(0));
+    let mut q = [3.2];
+    p.bounds().project(&mut q);
+    assert!((q[0] - (3.2 - TAU)).abs() < 1e-12, "{q:?}");
+    p.set_bounds(0, -3.14, 3.14).unwrap();
+    assert!(!p.bounds().wraps(0));
 }

@@ -73,8 +73,13 @@ pub struct Bounds {
     any_wraps: bool,
 }
 
-/// `x` brought into `[lower, upper]` by whole turns, for a range of at least 2π (then clamped,
-/// for rounding); a non-finite `x` is clamped.
+/// A range at least this wide counts as a whole turn: 2π less 1e-5 rad, so that limits written
+/// ±3.14159 (2π less 5.3e-6) wrap too; an angle that lands in the gap is then clamped by at
+/// most that much, and the solvers evaluate the point they hold.
+const TURN_WITHIN_LIMITS: f64 = std::f64::consts::TAU - 1e-5;
+
+/// `x` brought into `[lower, upper]` by whole turns, for a range of (nearly) 2π or more (then
+/// clamped, for rounding and for a range a little short of a turn); a non-finite `x` is clamped.
 #[inline]
 fn wrap_into(x: f64, lower: f64, upper: f64) -> f64 {
     use std::f64::consts::TAU;
@@ -116,7 +121,7 @@ impl Bounds {
     fn refresh(&mut self) {
         for (i, w) in self.wraps.iter_mut().enumerate() {
             let (l, u) = (self.lower[i], self.upper[i]);
-            *w = self.wrapping && self.turns[i] && l.is_finite() && u.is_finite() && u - l >= std::f64::consts::TAU;
+            *w = self.wrapping && self.turns[i] && l.is_finite() && u.is_finite() && u - l >= TURN_WITHIN_LIMITS;
         }
         self.any_wraps = self.wraps.iter().any(|&w| w);
     }
@@ -331,8 +336,6 @@ pub struct Problem {
     required: Vec<usize>,
     rows: usize,
     bounds: Bounds,
-    /// Whether angles should wrap where the terms allow ([`set_wrapping`](Self::set_wrapping)).
-    wrap_wanted: bool,
     structure: RowStructure,
     /// The joints FK computes for this problem's terms (every joint if a term does not list
     /// the links it reads): see [`Term::links`].
@@ -352,7 +355,6 @@ impl Problem {
             required: Vec::new(),
             rows: 0,
             bounds,
-            wrap_wanted: true,
             structure: RowStructure::default(),
             plan: Kinematics::for_links(&rig, []),
             rig,
@@ -472,7 +474,6 @@ impl Problem {
     /// only while every term is the same at θ and θ ± 2π ([`Term::turn_periodic`]). Off, every
     /// limit clamps, as for other parameters.
     pub fn set_wrapping(&mut self, on: bool) {
-        self.wrap_wanted = on;
         self.bounds.set_wrapping(on && self.terms().all(|t| t.turn_periodic()));
     }
 

@@ -121,10 +121,11 @@ fn restart_start(order: RestartOrder, k: usize, base: &[f64], bounds: &Bounds, r
         }
         RestartOrder::Spread => {}
     }
-    // Stage 0 is skipped when no parameter sits on a bound.
+    // Stage 0 is skipped when no parameter sits on a bound (an angle that wraps never does:
+    // its limit stops nothing).
     let on_bound = |i: usize| {
         let (l, u) = (bounds.lower()[i], bounds.upper()[i]);
-        l < u && (base[i] <= l || base[i] >= u)
+        l < u && !bounds.wraps(i) && (base[i] <= l || base[i] >= u)
     };
     let stage = if (0..base.len()).any(on_bound) { k - 1 } else { k };
     for (i, x) in q.iter_mut().enumerate() {

@@ -45,6 +45,9 @@ impl<S: Solver> Tracker<S> {
     /// regulariser `ε‖θ − θ_old‖²` with ε = `smoothing` (none if 0). A small ε (1e-4 to 1e-2)
     /// trades a little accuracy for continuity; see `docs/design.md` ("Tracking").
     pub fn new(mut problem: Problem, solver: S, q0: &[f64], smoothing: f64) -> Result<Self> {
+        // Frame to frame, an angle must not jump a turn where its target crosses the limit:
+        // a tracked joint stops at its limits, whatever the terms (docs/design.md, "Whole turns").
+        problem.set_wrapping(false);
         let mut q = Vec::new();
         crate::solver::initial_point(&problem, q0, &mut q)?;
         let smoothing = if smoothing > 0.0 {

@@ -85,9 +85,13 @@ impl LsqBuffers {
         p.evaluate(&self.trial, &mut self.trial_ws, self.trial_has_jacobian)
     }
 
-    /// `‖trial − q‖`.
-    pub fn step_norm(&self) -> f64 {
-        self.q.iter().zip(&self.trial).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt()
+    /// `‖trial − q‖`, where an angle that wraps counts its move less whole turns (the trial
+    /// was brought into the bounds by them: `Bounds::project`).
+    pub fn step_norm(&self, bounds: &kinetik_core::Bounds) -> f64 {
+        let turns = |i: usize, d: f64| {
+            if bounds.wraps(i) { d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round() } else { d }
+        };
+        self.q.iter().zip(&self.trial).enumerate().map(|(i, (a, b))| turns(i, b - a).powi(2)).sum::<f64>().sqrt()
     }
 
     fn frames_of_rig(&self, problem: &Problem) -> bool {
@@ -219,7 +223,7 @@ impl<R: StepRule> Method for LeastSquares<R> {
             return Next::Stop(Termination::GradientTolerance);
         }
         let (accepted, damping) = options.trial(state, b, f, p);
-        let step_norm = b.step_norm();
+        let step_norm = b.step_norm(p.problem().bounds());
         match accepted {
             Some(cost) => {
                 b.accept();

@@ -80,7 +80,8 @@ pub trait Term: Any + Send + Sync + fmt::Debug {
     /// (2π) away: true of a term computed from link frames alone (goals, clearances), false of
     /// one that measures the angles themselves (a regulariser, a prior). While every term of a
     /// problem says `true`, angles whose range spans a turn wrap instead of stopping at their
-    /// limits ([`Bounds`](crate::Bounds)). Default `false`, which is always safe.
+    /// limits ([`Bounds`](crate::Bounds)). Read when the term is added, so the answer must not
+    /// change for the life of the term. Default `false`, which is always safe.
     fn turn_periodic(&self) -> bool {
         false
     }
