@@ -64,6 +64,14 @@ pub struct LmOptions {
     pub marquardt_scaling: bool,
     /// Rejected trials per iteration before the solve is declared stalled. Default 30.
     pub max_rejections: usize,
+    /// Geodesic acceleration (Transtrum & Sethna 2012): correct each step for the residual's
+    /// curvature along it, at one more residual evaluation per trial. It pays where weak
+    /// regularisation leaves a curved valley of near-exact solutions (a retarget's pinned legs,
+    /// whose null space only a faint pull towards the clip decides): there the plain step
+    /// leaves the valley to second order, is rejected or shortened, and LM crawls. Where goals
+    /// alone decide the answer it only costs. Default off; `kinetik retarget` turns it on
+    /// (docs/benchmarks.md, "Retargeting a real clip").
+    pub geodesic_acceleration: bool,
 }
 
 impl Default for LmOptions {
@@ -73,6 +81,7 @@ impl Default for LmOptions {
             damping: Damping::default(),
             marquardt_scaling: false,
             max_rejections: 30,
+            geodesic_acceleration: false,
         }
     }
 }
@@ -133,6 +142,11 @@ const SAFEGUARD_BOOST: f64 = 5.0;
 /// solution), every iteration would otherwise repeat the same rejections. The best of the
 /// decays measured (docs/benchmarks.md, "Restart and safeguard settings").
 const BOOST_DECAY: f64 = 2.0;
+
+/// Geodesic acceleration's finite-difference step h (relative to the step) and its largest
+/// accepted `2‖a‖/‖v‖`: the values Transtrum & Sethna (2012) recommend.
+const GEODESIC_H: f64 = 0.1;
+const GEODESIC_ALPHA: f64 = 0.75;
 
 /// Floor of a Marquardt scale entry relative to the largest diagonal, so a parameter that does
 /// not move any residual (a zero column of J) is still damped.
@@ -208,6 +222,19 @@ impl StepRule for LmOptions {
                     ne.solve(|_, aii| if scaling { lam * aii.max(floor) } else { lam }, 1e-14);
                 }
             });
+            // Geodesic acceleration, for an unpinned step (a pinned one has left the model's
+            // free minimiser) whose solve reads its right side from g.
+            if opts.geodesic_acceleration && !b.ne.pinned_any() && (!dual || b.ne.dual_reads_g()) {
+                let primal = !dual;
+                b.geodesic_correction(p, GEODESIC_H, GEODESIC_ALPHA, |ne, ws| {
+                    if primal {
+                        ne.solve(|_, aii| if scaling { lam * aii.max(floor) } else { lam }, 1e-14);
+                        true
+                    } else {
+                        ne.solve_dual(ws, lam, 1e-14)
+                    }
+                });
+            }
             for i in 0..b.q.len() {
                 b.trial[i] = b.q[i] + b.ne.step[i];
             }

@@ -67,6 +67,7 @@ impl NormalEquations {
     pub fn solve_in_box(&mut self, q: &[f64], bounds: &Bounds, mut solve_once: impl FnMut(&mut Self)) {
         self.pinned.fill(false);
         self.pin_and_resolve(q, bounds, &mut solve_once);
+        self.pinned_any = self.pinned.iter().any(|&p| p);
         // The pins belong to this step only: `solve` and `solve_dual` called on their own never
         // see them.
         self.pinned.fill(false);

@@ -46,6 +46,13 @@ pub struct LsqBuffers {
     frames_valid: bool,
     /// Residual rows the buffers were made for.
     rows: usize,
+    /// Geodesic acceleration's scratch (see [`geodesic_correction`](Self::geodesic_correction)):
+    /// the velocity step v, the point θ + h·v, the directional second derivative r''_v (m) and
+    /// `Jᵀ r''_v` (n).
+    velocity: Vec<f64>,
+    probe: Vec<f64>,
+    second: Vec<f64>,
+    second_g: kinetik_core::nalgebra::DVector<f64>,
 }
 
 impl LsqBuffers {
@@ -65,6 +72,10 @@ impl LsqBuffers {
             frames_of: None,
             frames_valid: false,
             rows: p.residual_dim(),
+            velocity: vec![0.0; n],
+            probe: vec![0.0; n],
+            second: vec![0.0; p.residual_dim()],
+            second_g: kinetik_core::nalgebra::DVector::zeros(n),
         }
     }
 
@@ -92,6 +103,75 @@ impl LsqBuffers {
             if bounds.wraps(i) { d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round() } else { d }
         };
         self.q.iter().zip(&self.trial).enumerate().map(|(i, (a, b))| turns(i, b - a).powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// Geodesic acceleration (Transtrum & Sethna 2012; docs/design.md, "Geodesic
+    /// acceleration"). With the velocity step v in `ne.step`, estimates the second directional
+    /// derivative of the dense rows, `r''_v ≈ (2/h)((r(θ + h v) − r(θ))/h − J v)`, by one
+    /// residual evaluation, solves the same damped system (`solve`, which reads its right side
+    /// from `ne.g` and writes `ne.step`) for the acceleration `a = −(JᵀJ + λD)⁻¹ Jᵀ r''_v`, and
+    /// leaves `v + a/2` in `ne.step` when `2‖a‖/‖v‖ ≤ alpha`, else v. Returns that ratio (NaN
+    /// if the solve failed). Diagonal rows count as linear (r'' = 0): kinetik's are linear or
+    /// piecewise linear in θ.
+    pub fn geodesic_correction(
+        &mut self,
+        p: &mut Counted<'_>,
+        h: f64,
+        alpha: f64,
+        solve: impl FnOnce(&mut NormalEquations, &Workspace) -> bool,
+    ) -> f64 {
+        let n = self.q.len();
+        self.velocity.copy_from_slice(&self.ne.step.as_slice()[..n]);
+        for i in 0..n {
+            self.probe[i] = self.q[i] + h * self.velocity[i];
+        }
+        p.evaluate(&self.probe, &mut self.trial_ws, false);
+        let (j, r, rh) = (self.ws.jacobian(), self.ws.residual(), self.trial_ws.residual());
+        let m = j.nrows();
+        let js = j.as_slice();
+        let ranges = self.ws.structure().dense_ranges();
+        let cols: &[usize] = &self.ne.dense_cols;
+        let all = cols.is_empty();
+        let columns = || (0..if all { n } else { cols.len() }).map(|k| if all { k } else { cols[k] });
+        let (v, second) = (&self.velocity, &mut self.second);
+        // J v on the dense rows.
+        for &(a, b) in ranges {
+            second[a..b].fill(0.0);
+        }
+        for c in columns() {
+            let col = &js[c * m..(c + 1) * m];
+            for &(a, b) in ranges {
+                for row in a..b {
+                    second[row] += col[row] * v[c];
+                }
+            }
+        }
+        for &(a, b) in ranges {
+            for row in a..b {
+                second[row] = (2.0 / h) * ((rh[row] - r[row]) / h - second[row]);
+            }
+        }
+        // Jᵀ r'' in place of g, for the same solve as v's.
+        let gs = self.second_g.as_mut_slice();
+        gs.fill(0.0);
+        for c in columns() {
+            let col = &js[c * m..(c + 1) * m];
+            gs[c] = ranges.iter().map(|&(a, b)| (a..b).map(|row| col[row] * second[row]).sum::<f64>()).sum();
+        }
+        std::mem::swap(&mut self.ne.g, &mut self.second_g);
+        let ok = solve(&mut self.ne, &self.ws);
+        std::mem::swap(&mut self.ne.g, &mut self.second_g);
+        let step = &mut self.ne.step.as_mut_slice()[..n];
+        if !ok {
+            step.copy_from_slice(v);
+            return f64::NAN;
+        }
+        let norm = |x: &[f64]| x.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let ratio = 2.0 * norm(step) / norm(v);
+        for (s, vi) in step.iter_mut().zip(v) {
+            *s = if ratio <= alpha { vi + 0.5 * *s } else { *vi };
+        }
+        ratio
     }
 
     fn frames_of_rig(&self, problem: &Problem) -> bool {

@@ -31,6 +31,8 @@ pub struct NormalEquations {
     /// `pinned_step[i]` (see [`solve_in_box`](Self::solve_in_box)).
     pub(crate) pinned: Vec<bool>,
     pub(crate) pinned_step: Vec<f64>,
+    /// Whether the last [`solve_in_box`](Self::solve_in_box) pinned any parameter.
+    pub(crate) pinned_any: bool,
     pub(crate) h: DMatrix<f64>,
     pub(crate) perm: Vec<usize>,
     /// `J Jᵀ` over all columns (lower triangle, by [`assemble_dual`](Self::assemble_dual)), the
@@ -43,6 +45,11 @@ pub struct NormalEquations {
     /// m_d×m_d system with its right side and the n-vector `z = E⁻¹b` (see
     /// [`solve_dual`](Self::solve_dual)). Empty without diagonal blocks.
     pub(crate) dense_rows: Vec<usize>,
+    /// The columns the dense rows can be nonzero in (every column if some block's columns are
+    /// unknown), increasing, and the same as a mask: the Woodbury products skip the others,
+    /// whose dense entries are zero (a retarget's arms and spine, off the pinned legs).
+    pub(crate) dense_cols: Vec<usize>,
+    pub(crate) touches: Vec<bool>,
     pub(crate) ediag: Vec<f64>,
     pub(crate) kw: DMatrix<f64>,
     pub(crate) yw: DVector<f64>,
@@ -88,12 +95,15 @@ impl NormalEquations {
             active: vec![false; n],
             pinned: vec![false; n],
             pinned_step: vec![0.0; n],
+            pinned_any: false,
             h: DMatrix::zeros(n, n),
             perm: vec![0; n],
             k_all: DMatrix::zeros(m, m),
             k: DMatrix::zeros(m, m),
             y: DVector::zeros(m),
             dense_rows: Vec::new(),
+            dense_cols: Vec::new(),
+            touches: Vec::new(),
             ediag: Vec::new(),
             kw: DMatrix::zeros(0, 0),
             yw: DVector::zeros(0),
@@ -115,6 +125,17 @@ impl NormalEquations {
         }
         {
             ne.dense_rows = structure.dense_ranges().iter().flat_map(|&(a, b)| a..b).collect();
+            ne.touches = match structure.column_blocks() {
+                Some(blocks) => {
+                    let mut t = vec![false; n];
+                    for &c in blocks.iter().flat_map(|b| &b.columns) {
+                        t[c] = true;
+                    }
+                    t
+                }
+                None => vec![true; n],
+            };
+            ne.dense_cols = (0..n).filter(|&c| ne.touches[c]).collect();
             let md = ne.dense_rows.len();
             ne.ediag = vec![0.0; n];
             ne.kw = DMatrix::zeros(md, md);
@@ -183,6 +204,16 @@ impl NormalEquations {
     /// by the most row blocks last (docs/design.md, "Sparse normal equations").
     pub fn reorders(&self) -> bool {
         !self.place.is_empty()
+    }
+
+    /// Whether the last [`solve_in_box`](Self::solve_in_box) pinned a parameter onto a bound.
+    pub fn pinned_any(&self) -> bool {
+        self.pinned_any
+    }
+
+    /// Whether the dual form reads its right side from `g` (the Woodbury form), not from `r`.
+    pub fn dual_reads_g(&self) -> bool {
+        self.woodbury()
     }
 
     /// Whether the Woodbury form (diagonal blocks present) is the dual form of these buffers.
@@ -478,9 +509,8 @@ impl NormalEquations {
         let m = j.nrows();
         let js = j.as_slice();
         if self.woodbury() {
-            (0..j.ncols())
-                .map(|c| self.ediag[c] + self.dense_rows.iter().map(|&r| js[c * m + r].powi(2)).sum::<f64>())
-                .fold(0.0, f64::max)
+            let dense = |c: usize| self.dense_rows.iter().map(|&r| js[c * m + r].powi(2)).sum::<f64>();
+            (0..j.ncols()).map(|c| self.ediag[c] + if self.touches[c] { dense(c) } else { 0.0 }).fold(0.0, f64::max)
         } else {
             js.chunks(m.max(1)).map(|c| c.iter().map(|x| x * x).sum::<f64>()).fold(0.0, f64::max)
         }
@@ -491,12 +521,14 @@ impl NormalEquations {
         let (m, n) = (j.nrows(), j.ncols());
         let js = j.as_slice();
         let md = self.dense_rows.len();
-        let rows = &self.dense_rows;
+        let (rows, dense_cols, touches) = (&self.dense_rows, &self.dense_cols, &self.touches);
         let fixed = |c: usize| self.active[c] || self.pinned[c];
-        // G_P s_P over the dense rows (the pinned moves' effect), in yw for now.
+        // G_P s_P over the dense rows (the pinned moves' effect), in yw for now. Only the
+        // columns the dense rows touch contribute here and to K, w and G_Fᵀy below; the others
+        // are zero there, and their step is z alone.
         let gp = self.yw.as_mut_slice();
         gp.fill(0.0);
-        for c in (0..n).filter(|&c| self.pinned[c]) {
+        for &c in dense_cols.iter().filter(|&&c| self.pinned[c]) {
             for (v, &r) in gp.iter_mut().zip(rows) {
                 *v += js[c * m + r] * self.pinned_step[c];
             }
@@ -511,10 +543,12 @@ impl NormalEquations {
             if !(e > 0.0 && e.is_finite()) {
                 return false;
             }
-            let col = &js[c * m..(c + 1) * m];
             let mut b = -self.g[c];
-            for (v, &r) in gp.iter().zip(rows) {
-                b -= col[r] * v;
+            if touches[c] {
+                let col = &js[c * m..(c + 1) * m];
+                for (v, &r) in gp.iter().zip(rows) {
+                    b -= col[r] * v;
+                }
             }
             self.zw[c] = b / e;
         }
@@ -523,7 +557,7 @@ impl NormalEquations {
         k.fill(0.0);
         let w = self.yw.as_mut_slice();
         w.fill(0.0);
-        for c in (0..n).filter(|&c| !fixed(c)) {
+        for &c in dense_cols.iter().filter(|&&c| !fixed(c)) {
             let col = &js[c * m..(c + 1) * m];
             let inv = 1.0 / (self.ediag[c] + lambda);
             for (b, &rb) in rows.iter().enumerate() {
@@ -549,6 +583,9 @@ impl NormalEquations {
         }
         let (y, zw, ediag) = (self.yw.as_slice(), &self.zw, &self.ediag);
         set_step(&mut self.step, &self.active, &self.pinned, &self.pinned_step, |c| {
+            if !touches[c] {
+                return zw[c];
+            }
             let col = &js[c * m..(c + 1) * m];
             let gy: f64 = rows.iter().zip(y).map(|(&r, yv)| col[r] * yv).sum();
             zw[c] - gy / (ediag[c] + lambda)
