@@ -130,3 +130,31 @@ fn reset_and_problem_mut_between_frames() {
     let r = tr.step().unwrap();
     assert!(r.max_position_error() < 1e-6 && r.max_rotation_error() < 1e-6, "{}", r.brief());
 }
+
+/// `Tracker::step_from`: the frame starts where the caller says, while eq. 23's reference stays
+/// the last frame's solution. Two-limb arm (a = 1, b = 0.5), smoothing ε: from the exact
+/// solution q₁ of the new target, the solve ends there (its goal residual is zero and ε is too
+/// small to move it measurably), and its cost is then ε‖q₁ − q₀‖² with q₀ the last solution —
+/// computed here by hand. Were the reference the start, the cost would be 0.
+#[test]
+fn step_from_starts_where_told_and_smooths_towards_the_last_frame() {
+    let rig = rigs::two_limb(1.0, 0.5).unwrap();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let (q0, q1) = ([0.3, 0.8], [0.5, 0.6]);
+    let at = |q: &[f64]| Point3::from(kinetik::kinematics::link_pose(&rig, tip, q).unwrap().translation.vector);
+    let mut p = Problem::new(rig.clone());
+    let g = p.add_goal(Goal::position(tip, at(&q0))).unwrap();
+    let eps = 1e-10;
+    let mut tr = Tracker::new(p, kinetik::lm::LevenbergMarquardt::default(), &q0, eps).unwrap();
+    tr.step().unwrap();
+    let last = tr.q().to_vec();
+    assert!((last[0] - q0[0]).abs() < 1e-6 && (last[1] - q0[1]).abs() < 1e-6, "{last:?}");
+    tr.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
+    let r = tr.step_from(&q1).unwrap().clone();
+    for (k, (got, want)) in r.q.iter().zip(q1).enumerate() {
+        assert!((got - want).abs() < 1e-6, "θ[{k}] = {got}, started at the solution {want}");
+    }
+    let expected = eps * ((q1[0] - last[0]).powi(2) + (q1[1] - last[1]).powi(2));
+    assert!((r.final_cost - expected).abs() < 1e-3 * expected, "cost {:e}, ε‖q₁ − q₀‖² = {expected:e}", r.final_cost);
+    assert_eq!(tr.q(), r.q.as_slice(), "the solution is the next frame's θ_old");
+}

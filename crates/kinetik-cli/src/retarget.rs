@@ -7,9 +7,13 @@
 //!   in contact (its height, along `--up` in the rig's base frame, at most the contact height,
 //!   and its speed at most the contact speed) is held where the contact began, until it leaves;
 //! - a pull towards the clip's own pose of that frame, `Σ εᵢ (θᵢ − θ_clip,i)²`, so that the rest
-//!   of the body follows the clip (ε = `--follow-weight` on rotation channels, 1 on position
-//!   channels: the root keeps the clip's path and the limbs bend to reach the pins);
-//! - the [`Tracker`]'s `ε‖θ − θ_old‖²` (ε = 1e-6), solved warm-started from the previous frame.
+//!   of the body follows the clip (ε = `--follow-weight`·H² on rotation channels, H the figure's
+//!   height, and 1 on position channels: the root keeps the clip's path and the limbs bend to
+//!   reach the pins; both are free of the clip's length unit);
+//! - eq. 23's `Σ εᵢ (θᵢ − θ_old,i)²` towards the previous frame's solution, with ε a millionth
+//!   of the follow weights ([`SMOOTHING`]);
+//! - each frame solved by a [`Tracker`] from the previous frame's solution moved by the clip's
+//!   own motion since then, until an iteration lowers f by less than [`FRAME_DECREASE`] of itself.
 //!
 //! The result is written as BVH atomically (temporary file, then rename).
 
@@ -28,10 +32,17 @@ use std::io::Write;
 
 use crate::output::{Input, Output};
 
-/// The Tracker's frame-to-frame smoothing ε (eq. 23).
-const SMOOTHING: f64 = kinetik::TRACKING_SMOOTHING;
+/// Eq. 23's frame-to-frame smoothing, `Σ εᵢ (θᵢ − θ_old,i)²`, as a fraction of the follow
+/// weights (so that it too is free of the length unit): a faint tie-breaker beside the pull
+/// towards the clip.
+const SMOOTHING: f64 = 1e-6;
 /// The follow weight of position channels (the root's path).
 const POSITION_FOLLOW: f64 = 1.0;
+/// A frame's solve stops once an iteration lowers f by less than this fraction of it: on a real
+/// 7184-frame clip the angles are then within 0.01° of a fully converged solve on 95 % of the
+/// frames and 0.2° on all (docs/benchmarks.md, "Retargeting a real clip"), in a quarter of its
+/// iterations.
+const FRAME_DECREASE: f64 = 1e-6;
 
 /// Which axis of the rig's base frame points up.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,9 +62,11 @@ it in that frame. With --lock-contacts, a pin whose height (its coordinate along
 rig's base frame, i.e. the BVH file's world frame; BVH files are usually y-up) is at most \
 --contact-height and whose speed is at most --contact-speed is locked at the position where the \
 contact began, for as long as the contact lasts (no foot sliding); then it follows the clip again. \
-Each frame is solved warm-started from the previous frame's solution (a Tracker with ε = 1e-6 \
-towards it), with a pull towards the clip's frame (--follow-weight on rotation channels, 1 on \
-position channels) so the rest of the body follows the clip. Lengths are in rig units: file \
+Each frame is solved warm-started from the previous frame's solution moved by the clip's own \
+motion since that frame (with a pull of a millionth of the follow weights towards the previous \
+solution), with a pull towards the clip's frame (--follow-weight times the figure's height \
+squared on rotation channels, 1 on position channels, so that the result does not depend on the \
+clip's length unit) so the rest of the body follows the clip. Lengths are in rig units: file \
 units times --scale. The output has the input's hierarchy and frame count; it is written to a \
 temporary file and renamed into place, so it is never half-written.")]
 pub(crate) struct RetargetArgs {
@@ -89,8 +102,10 @@ pub(crate) struct RetargetArgs {
     /// metres, within [1e-6, 1e6]; the output is written back in file units.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub(crate) scale: f64,
-    /// Weight of the pull towards the clip's pose on rotation channels (cost units per rad²).
-    #[arg(long, default_value_t = 1e-4, allow_hyphen_values = true)]
+    /// Weight of the pull towards the clip's pose on rotation channels, per rad² and per the
+    /// figure's height squared (its height in the first frame, in rig units): the same clip in
+    /// centimetres or in metres gives the same result.
+    #[arg(long, default_value_t = 1e-6, allow_hyphen_values = true)]
     pub(crate) follow_weight: f64,
     /// Iteration cap per frame.
     #[arg(long, default_value_t = 100)]
@@ -217,32 +232,48 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
         .enumerate()
         .map(|(p, (_, l))| problem.add_goal(Goal::position(*l, targets[0][p].into())))
         .collect::<Result<Vec<_>, _>>()?;
-    // Σ εᵢ (θᵢ − θ_clip,i)²: the pull towards the clip's own pose, moved every frame.
+    // Σ εᵢ (θᵢ − θ_clip,i)²: the pull towards the clip's own pose, moved every frame. Rotation
+    // weights scale with the figure's height squared, as the position rows' costs do with the
+    // length unit (a figure of no height, a single point, counts as 1).
+    let height = if figure.is_finite() && figure > 0.0 { figure } else { 1.0 };
     let weights: Vec<f64> = (0..rig.dof())
         .map(|d| {
             let rotation = bvh.theta_channel(d).is_none_or(|(_, c)| c.is_rotation());
-            if rotation { a.follow_weight } else { POSITION_FOLLOW }
+            if rotation { a.follow_weight * height * height } else { POSITION_FOLLOW }
         })
         .collect();
+    let smooth = weights.iter().map(|w| SMOOTHING * w).collect();
     let follow = problem.add_term(Regularization::new(weights, clip[0].clone()))?;
-    let config = SolverConfig {
-        options: Some(SolverOptions { max_iterations: a.max_iters, ..Default::default() }),
-        restarts: RestartOptions::off(), // a clip is tracked frame to frame: no jumps to other branches
-    };
-    let solver = kind.build(&config)?;
-    let mut tracker = Tracker::new(problem, solver, &clip[0], SMOOTHING)?;
+    let smoothing = problem.add_term(Regularization::new(smooth, clip[0].clone()))?;
+    let options =
+        SolverOptions { max_iterations: a.max_iters, cost_decrease_tolerance: FRAME_DECREASE, ..Default::default() };
+    // A clip is tracked frame to frame: no restarts, no jumps to other branches.
+    let solver = kind.build(&SolverConfig { options: Some(options), restarts: RestartOptions::off() })?;
+    let mut tracker = Tracker::new(problem, solver, &clip[0], 0.0)?;
 
     let mut out = Vec::with_capacity(clip.len());
+    let (mut start, mut last) = (clip[0].clone(), clip[0].clone());
     let (mut max_err, mut total_ns) = (0.0f64, 0u128);
     let mut ticker = crate::progress::Ticker::new("frames", Some(clip.len() as u64));
     for (f, q) in clip.iter().enumerate() {
         ticker.add(1);
         tracker.problem_mut().set_regularization_reference(follow, q)?;
+        last.copy_from_slice(tracker.q());
+        tracker.problem_mut().set_regularization_reference(smoothing, &last)?;
         for (p, g) in goals.iter().enumerate() {
             tracker.set_target(*g, Isometry3::translation(targets[f][p].x, targets[f][p].y, targets[f][p].z))?;
         }
         let t0 = Instant::now();
-        let report = tracker.step()?;
+        // The start: the last solution moved by the clip's own motion since the last frame (the
+        // root's path and the limbs off the pins then start where they end).
+        if f > 0 {
+            for (i, s) in start.iter_mut().enumerate() {
+                *s = last[i] + (q[i] - clip[f - 1][i]);
+            }
+        } else {
+            start.copy_from_slice(&last);
+        }
+        let report = tracker.step_from(&start)?;
         total_ns += t0.elapsed().as_nanos();
         max_err =
             kinetik::kinetik_core::numeric::max_or_nan(report.goal_errors.iter().map(|e| e.position).chain([max_err]));

@@ -19,12 +19,18 @@ const IN_AIR: usize = 3;
 /// cos α = 75/80, so the ankle is 75 cm straight below the hips, the foot's End Site 80 cm below
 /// and 10 cm ahead. On the floor the hips are 80 cm up (the foot at height 0); in the air 100 cm.
 fn leg_clip() -> (String, Vec<Vector3<f64>>) {
+    leg_clip_in(1.0)
+}
+
+/// [`leg_clip`] with every length times `unit` (0.01: the same clip in metres).
+fn leg_clip_in(unit: f64) -> (String, Vec<Vector3<f64>>) {
     let alpha = (75.0f64 / 80.0).acos().to_degrees();
-    let mut text = String::from(
-        "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  \
-         JOINT Knee\n  {\n    OFFSET 0 -40 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    JOINT Ankle\n    {\n      \
-         OFFSET 0 -40 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n      End Site\n      {\n        OFFSET 0 -5 10\n      \
-         }\n    }\n  }\n}\n",
+    let (l, dy, dz) = (40.0 * unit, -5.0 * unit, 10.0 * unit);
+    let mut text = format!(
+        "HIERARCHY\nROOT Hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  \
+         JOINT Knee\n  {{\n    OFFSET 0 -{l} 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    JOINT Ankle\n    {{\n      \
+         OFFSET 0 -{l} 0\n      CHANNELS 3 Zrotation Xrotation Yrotation\n      End Site\n      {{\n        OFFSET 0 {dy} {dz}\n      \
+         }}\n    }}\n  }}\n}}\n",
     );
     let frames = ON_FLOOR + IN_AIR;
     text += &format!("MOTION\nFrames: {frames}\nFrame Time: 0.0333333\n");
@@ -32,7 +38,8 @@ fn leg_clip() -> (String, Vec<Vector3<f64>>) {
     for f in 0..frames {
         let z = 2.0 * f as f64;
         let y = if f < ON_FLOOR { 80.0 } else { 100.0 };
-        text += &format!("0 {y} {z} 0 {alpha} 0 0 {} 0 0 {alpha} 0\n", -2.0 * alpha);
+        let (yu, zu) = (y * unit, z * unit);
+        text += &format!("0 {yu} {zu} 0 {alpha} 0 0 {} 0 0 {alpha} 0\n", -2.0 * alpha);
         // In metres (the tests run with --scale 0.01).
         foot.push(Vector3::new(0.0, (y - 80.0) * 0.01, (z + 10.0) * 0.01));
     }
@@ -131,6 +138,39 @@ fn without_lock_the_pins_follow_the_clip() {
     for f in 0..clip.frame_count() {
         for (x, y) in res.raw_frame(f).unwrap().iter().zip(clip.raw_frame(f).unwrap()) {
             assert!((x - y).abs() < 1e-2, "frame {f}: {x} vs the clip's {y}");
+        }
+    }
+}
+
+/// Regression (issue 14, the real 7184-frame clip): the pull on rotation channels was a fixed
+/// cost per rad², so in centimetres it was 10⁴ times weaker against the pins than in metres,
+/// and the result depended on the clip's length unit. The same locked-contact clip written in
+/// centimetres and in metres, each retargeted in its own units (`--scale 1`), must give the same
+/// angles and the same root path (in metres).
+#[test]
+fn the_result_does_not_depend_on_the_clips_length_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |unit: f64, name: &str| {
+        let (input, out) = (dir.path().join(format!("{name}.bvh")), dir.path().join(format!("{name}_out.bvh")));
+        std::fs::write(&input, leg_clip_in(unit).0).unwrap();
+        let (h, v) = ((3.0 * unit).to_string(), (100.0 * unit).to_string());
+        let args = ["retarget", "--bvh", p(&input), "--pin", "Ankle_end", "--out", p(&out), "--lock-contacts"];
+        kinetik_ok([&args[..], &["--contact-height", &h, "--contact-speed", &v]].concat());
+        kinetik_bvh::load_file(&out).unwrap()
+    };
+    let (cm, m) = (run(1.0, "cm"), run(0.01, "m"));
+    for f in 0..cm.frame_count() {
+        let (a, b) = (cm.raw_frame(f).unwrap(), m.raw_frame(f).unwrap());
+        for k in 0..3 {
+            assert!((a[k] * 0.01 - b[k]).abs() < 1e-6, "frame {f}: root {k} at {} m against {} m", a[k] * 0.01, b[k]);
+        }
+        for k in 3..a.len() {
+            assert!(
+                (a[k] - b[k]).abs() < 1e-2,
+                "frame {f}, channel {k}: {}° in centimetres, {}° in metres",
+                a[k],
+                b[k]
+            );
         }
     }
 }

@@ -74,10 +74,22 @@ impl<S: Solver> Tracker<S> {
 
     /// Solves the current frame from θ_old and makes the result the new θ_old.
     pub fn step(&mut self) -> Result<&SolveReport> {
+        self.frame(None)
+    }
+
+    /// [`step`](Self::step) from the start `q0` instead of θ_old (brought into the bounds by the
+    /// solver), with θ_old still the smoothing's reference: for a caller that predicts the
+    /// frame's pose better than the last one does (a retarget adds the clip's own motion since
+    /// the last frame).
+    pub fn step_from(&mut self, q0: &[f64]) -> Result<&SolveReport> {
+        self.frame(Some(q0))
+    }
+
+    fn frame(&mut self, start: Option<&[f64]>) -> Result<&SolveReport> {
         if let Some(id) = self.smoothing {
             self.problem.set_regularization_reference(id, &self.q)?;
         }
-        self.solver.solve_into(&self.problem, &self.q, &mut self.report)?;
+        self.solver.solve_into(&self.problem, start.unwrap_or(&self.q), &mut self.report)?;
         self.q.copy_from_slice(&self.report.q);
         Ok(&self.report)
     }
