@@ -26,7 +26,9 @@ fn path(rig: &Rig, frames: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn track(name: &str, rig: Rig, goals: Vec<(LinkId, bool)>) -> f64 {
+/// Tracks a smooth path; returns the largest joint change per unit of target motion and the
+/// iterations per frame.
+fn track(name: &str, rig: Rig, goals: Vec<(LinkId, bool)>, predict: bool) -> (f64, f64) {
     let frames = path(&rig, 300);
     let mut k = Kinematics::new(&rig);
     let targets: Vec<Vec<Isometry3<f64>>> = frames
@@ -54,7 +56,7 @@ fn track(name: &str, rig: Rig, goals: Vec<(LinkId, bool)>) -> f64 {
         },
         ..Default::default()
     });
-    let mut tr = Tracker::new(p, lm, &frames[0], 1e-6).unwrap();
+    let mut tr = Tracker::new(p, lm, &frames[0], 1e-6).unwrap().with_prediction(predict);
     let mut worst: f64 = 0.0;
     let mut prev = tr.q().to_vec();
     let (mut iters, mut evals) = (0, 0);
@@ -88,20 +90,61 @@ fn track(name: &str, rig: Rig, goals: Vec<(LinkId, bool)>) -> f64 {
         evals as f64 / n
     );
     assert!(worst <= K, "{name}: a frame moved the joints {worst} × the target motion");
-    worst
+    (worst, iters as f64 / n)
 }
 
 #[test]
 fn smooth_targets_give_continuous_joint_paths() {
     let panda = rigs::panda();
     let tip = panda.link_id(rigs::TIP).unwrap();
-    track("panda", panda, vec![(tip, true)]);
+    track("panda", panda, vec![(tip, true)], true);
     let ur5 = rigs::ur5();
     let tip = ur5.link_id(rigs::TIP).unwrap();
-    track("ur5", ur5, vec![(tip, true)]);
+    track("ur5", ur5, vec![(tip, true)], true);
     let h = rigs::humanoid();
     let goals = rigs::HUMANOID_EFFECTORS[..4].iter().map(|n| (h.link_id(n).unwrap(), false)).collect();
-    track("humanoid", h, goals);
+    track("humanoid", h, goals, true);
+}
+
+/// `Tracker::step`'s predicted start (`predicted_start`): on the same smooth paths a frame
+/// takes fewer iterations than from θ_old, and the joint path stays as continuous (`track`'s
+/// bound). Reference for the saving: a frame from θ_old starts a whole frame's motion from its
+/// solution, a predicted one only the path's second difference away, so LM's first step lands
+/// within the goal tolerance more often (measured: 1.9–2.1 steps per frame from θ_old).
+#[test]
+fn predicted_starts_save_iterations_on_smooth_paths() {
+    let panda = rigs::panda();
+    let ur5 = rigs::ur5();
+    let h = rigs::humanoid();
+    type Case = (&'static str, Rig, Vec<(LinkId, bool)>);
+    let cases: Vec<Case> = vec![
+        ("panda", panda.clone(), vec![(panda.link_id(rigs::TIP).unwrap(), true)]),
+        ("ur5", ur5.clone(), vec![(ur5.link_id(rigs::TIP).unwrap(), true)]),
+        ("humanoid", h.clone(), rigs::HUMANOID_EFFECTORS[..4].iter().map(|n| (h.link_id(n).unwrap(), false)).collect()),
+    ];
+    for (name, rig, goals) in cases {
+        let (_, plain) = track(name, rig.clone(), goals.clone(), false);
+        let (_, predicted) = track(name, rig, goals, true);
+        assert!(
+            predicted <= 0.8 * plain,
+            "{name}: {predicted:.2} iterations per frame predicted, {plain:.2} from θ_old"
+        );
+    }
+}
+
+/// `predicted_start` against its definition: `2a − b` while every parameter moved by at most
+/// `PREDICTION_LIMIT`, `a` once one moved more (a cut).
+#[test]
+fn predicted_start_repeats_small_changes_only() {
+    let (a, b) = ([0.5, -0.2, 1.0], [0.45, -0.25, 1.08]);
+    let mut s = [0.0; 3];
+    kinetik::predicted_start(&a, &b, &mut s);
+    for k in 0..3 {
+        assert!((s[k] - (2.0 * a[k] - b[k])).abs() < 1e-15, "{s:?}");
+    }
+    let cut = [0.45, -0.25, 1.0 - 1.5 * kinetik::PREDICTION_LIMIT];
+    kinetik::predicted_start(&a, &cut, &mut s);
+    assert_eq!(s, a, "after a change above the limit the start is the last solution");
 }
 
 /// `reset` jumps to a pose clamped into the bounds (reference: `Rig::clamp` of the same pose),
@@ -124,6 +167,9 @@ fn reset_and_problem_mut_between_frames() {
     rig.clamp(&mut expected);
     assert_eq!(tr.q(), expected.as_slice());
     assert!(tr.reset(&[0.0; 3]).is_err(), "a wrong length is an error");
+    // Regression: a refused reset emptied θ_old, and the next frame panicked.
+    assert_eq!(tr.q(), expected.as_slice(), "a refused reset leaves θ_old as it was");
+    tr.step().unwrap();
     tr.problem_mut().set_regularization_reference(reg, &q_star).unwrap();
     tr.set_target(g, target).unwrap();
     tr.reset(&q_star).unwrap();

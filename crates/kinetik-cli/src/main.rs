@@ -225,9 +225,10 @@ pub(crate) struct SolveArgs {
     pub(crate) goal: GoalArg,
     /// Initial guess: nearest (the default: the solutions of the three nearest earlier rows of
     /// its block of 256 that succeeded, then the zero pose; with --restarts 0 or 1 the zero
-    /// pose alone), zero (clipped into the limits), mid (middle of the limits), previous (the
-    /// previous row's solution, for tracking), or a CSV file with columns q0..q{n-1} (one row,
-    /// or one per target).
+    /// pose alone), zero (clipped into the limits), mid (middle of the limits), previous (for
+    /// tracking: the previous row's solution plus its change from the row before, unless some
+    /// joint changed by more than 0.1; eq. 23 pulls towards the previous row's solution), or a
+    /// CSV file with columns q0..q{n-1} (one row, or one per target).
     #[arg(long, default_value = "nearest")]
     pub(crate) init: String,
     /// Restarts when a solve misses the tolerances (0: none; default 50, or 100 with

@@ -437,6 +437,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     let solve_row = |state: &mut Result<State, CliError>,
                      target: &[Isometry3<f64>],
                      q0: &[f64],
+                     reference: &[f64],
                      guesses: &[&[f64]]|
      -> Result<Row, CliError> {
         let (p, ids, smooth, s, report) = state.as_mut().map_err(|e| e.clone())?;
@@ -444,7 +445,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
             p.set_goal_target(*id, *t)?;
         }
         if let Some(id) = smooth {
-            p.set_regularization_reference(*id, q0)?;
+            p.set_regularization_reference(*id, reference)?;
         }
         let t0 = Instant::now();
         s.solve_with_guesses(p, guesses, q0, report)?;
@@ -484,6 +485,8 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     // A track's first row is solved cold, and is where a jump is expected anyway: it runs past
     // the goal tolerance until the whole cost settles, so that the rest pull and eq. 23 do not
     // move the posture over the next frames instead (docs/benchmarks.md, "Tracking").
+    // Tracking: the row before the last one's solution, and the predicted start.
+    let (mut older, mut predicted): (Option<Vec<f64>>, Vec<f64>) = (None, Vec::new());
     let mut first = tracking.then(|| {
         let mut c = config.clone();
         if let Some(o) = c.options.as_mut() {
@@ -509,17 +512,23 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                         Some(f) => f,
                         None => &mut st,
                     };
-                    let mut r = solve_row(state, t, q, &[])?;
+                    // From the start the last two rows predict, as `Tracker::step`; eq. 23's
+                    // reference is the last row's solution.
+                    match &older {
+                        Some(o) => kinetik::predicted_start(q, o, &mut predicted),
+                        None => predicted.clone_from(q),
+                    }
+                    let mut r = solve_row(state, t, &predicted, q, &[])?;
                     first = None;
                     r.max_dq = Some(max_or_nan(r.q.iter().zip(q.iter()).map(|(a, b)| (a - b).abs())));
-                    q.clone_from(&r.q);
+                    older = Some(std::mem::replace(q, r.q.clone()));
                     rows.push(r);
                 }
                 rows
             }
             Init::Fixed(q0) => {
                 checked(&a.init, 1, q0)?;
-                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], q0, &[]))?
+                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], q0, q0, &[]))?
             }
             Init::Nearest(q0) => kinetik::nearest::map_nearest(
                 &targets,
@@ -528,7 +537,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                 a.threads,
                 make_state,
                 |st, i, guess| {
-                    let mut r = solve_row(st, &targets[i], q0, guess.starts())?;
+                    let mut r = solve_row(st, &targets[i], q0, q0, guess.starts())?;
                     r.solve_ns += guess.search.as_nanos(); // the search is part of the solve
                     Ok::<_, CliError>(r)
                 },
@@ -539,7 +548,7 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
                 for (line, q) in &qs {
                     checked(&a.init, *line, q)?;
                 }
-                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], &qs[i].1, &[]))?
+                run_batch(&targets, a.threads, make_state, |st, i| solve_row(st, &targets[i], &qs[i].1, &qs[i].1, &[]))?
             }
         };
         for r in &rows {

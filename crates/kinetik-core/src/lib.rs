@@ -56,7 +56,7 @@ pub use terms::{
     Constraint, ConstraintPenalty, EvalContext, GaussianPrior, Goal, GoalError, GoalKind, JointLimitPenalty,
     OneSidedPenalty, PosePrior, Regularization, Side, Slack, Term,
 };
-pub use tracker::{TRACKING_REST_PULL, TRACKING_SMOOTHING, Tracker};
+pub use tracker::{PREDICTION_LIMIT, TRACKING_REST_PULL, TRACKING_SMOOTHING, Tracker, predicted_start};
 
 /// Re-export of the nalgebra version kinetik is built on, so users need not pin it themselves.
 pub use nalgebra;

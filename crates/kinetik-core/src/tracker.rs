@@ -2,7 +2,8 @@
 //!
 //! A [`Tracker`] owns a problem, a solver and the last solution θ_old. Every frame the caller
 //! moves the goal targets; [`Tracker::step`] moves the regularisation reference to θ_old, solves
-//! warm-started from θ_old, and keeps the result. Warm starts plus `ε‖θ − θ_old‖²` keep the joint
+//! warm-started from the pose the last two frames predict (θ_old plus the last frame's change,
+//! [`predicted_start`]), and keeps the result. Warm starts plus `ε‖θ − θ_old‖²` keep the joint
 //! path continuous: a smoothly moving target does not make the solution jump to another branch.
 //! The solver's scratch and the report are reused, so a frame allocates nothing; GN and LM also
 //! keep the link frames the last frame ended with, so a frame's start costs no FK, and a frame
@@ -30,6 +31,25 @@ pub const TRACKING_SMOOTHING: f64 = 1e-6;
 /// a goal its tolerance.
 pub const TRACKING_REST_PULL: f64 = 4e-8;
 
+/// The largest change of any parameter between the last two frames for which a frame's start is
+/// predicted from them ([`predicted_start`]): 0.1 (rad, or length units), about ten times the
+/// largest per-frame change of the smooth test tracks. A larger change is a cut or a jump,
+/// which a prediction would only repeat.
+pub const PREDICTION_LIMIT: f64 = 0.1;
+
+/// A frame's start from the last two solutions: `2θ_old − θ_older` (the last frame's change
+/// again, a constant-velocity prediction) into `start`, or θ_old itself if some parameter
+/// changed by more than [`PREDICTION_LIMIT`]. On a smooth track the prediction is within the
+/// path's second difference of the frame's solution, so a frame needs about one step instead
+/// of two (docs/benchmarks.md, "Predicted starts for tracking"). Eq. 23's reference stays θ_old.
+pub fn predicted_start(old: &[f64], older: &[f64], start: &mut [f64]) {
+    debug_assert!(old.len() == older.len() && old.len() == start.len());
+    let smooth = old.iter().zip(older).all(|(a, b)| (a - b).abs() <= PREDICTION_LIMIT);
+    for ((s, a), b) in start.iter_mut().zip(old).zip(older) {
+        *s = if smooth { 2.0 * a - b } else { *a };
+    }
+}
+
 /// Frame-to-frame solving: see the [module docs](crate::tracker).
 #[derive(Debug)]
 pub struct Tracker<S> {
@@ -37,6 +57,12 @@ pub struct Tracker<S> {
     solver: S,
     smoothing: Option<TermId>,
     q: Vec<f64>,
+    /// The solution before θ_old (valid once two frames are solved since the start or the
+    /// last reset), and the start [`step`](Self::step) predicts from the two.
+    older: Vec<f64>,
+    has_older: bool,
+    start: Vec<f64>,
+    predict: bool,
     report: SolveReport,
 }
 
@@ -56,7 +82,18 @@ impl<S: Solver> Tracker<S> {
             crate::error::check_weight(|| "tracker smoothing".into(), smoothing)?;
             None
         };
-        Ok(Tracker { problem, solver, smoothing, q, report: SolveReport::default() })
+        let n = q.len();
+        Ok(Tracker {
+            problem,
+            solver,
+            smoothing,
+            q,
+            older: vec![0.0; n],
+            has_older: false,
+            start: vec![0.0; n],
+            predict: true,
+            report: SolveReport::default(),
+        })
     }
 
     /// Adds a pull `weight‖θ − rest‖²` towards a rest pose (the notes' pose prior, e.g. the
@@ -72,8 +109,23 @@ impl<S: Solver> Tracker<S> {
         self.problem.set_goal_target(goal, target)
     }
 
-    /// Solves the current frame from θ_old and makes the result the new θ_old.
+    /// Whether [`step`](Self::step) starts from the pose the last two frames predict (the
+    /// default) or from θ_old itself.
+    pub fn with_prediction(mut self, predict: bool) -> Self {
+        self.predict = predict;
+        self
+    }
+
+    /// Solves the current frame, from the start the last two frames predict
+    /// ([`predicted_start`]; θ_old before two frames are solved, after a
+    /// [`reset`](Self::reset), or with [`with_prediction(false)`](Self::with_prediction)), and
+    /// makes the result the new θ_old.
     pub fn step(&mut self) -> Result<&SolveReport> {
+        if self.predict && self.has_older {
+            predicted_start(&self.q, &self.older, &mut self.start);
+        } else {
+            self.start.copy_from_slice(&self.q);
+        }
         self.frame(None)
     }
 
@@ -85,12 +137,15 @@ impl<S: Solver> Tracker<S> {
         self.frame(Some(q0))
     }
 
+    /// One frame from `start` (None: `self.start`).
     fn frame(&mut self, start: Option<&[f64]>) -> Result<&SolveReport> {
         if let Some(id) = self.smoothing {
             self.problem.set_regularization_reference(id, &self.q)?;
         }
-        self.solver.solve_into(&self.problem, start.unwrap_or(&self.q), &mut self.report)?;
+        self.solver.solve_into(&self.problem, start.unwrap_or(&self.start), &mut self.report)?;
+        self.older.copy_from_slice(&self.q);
         self.q.copy_from_slice(&self.report.q);
+        self.has_older = true;
         Ok(&self.report)
     }
 
@@ -101,9 +156,10 @@ impl<S: Solver> Tracker<S> {
 
     /// Jumps to a pose (a cut in the animation), clamped into the bounds.
     pub fn reset(&mut self, q: &[f64]) -> Result<()> {
-        let mut v = std::mem::take(&mut self.q);
-        crate::solver::initial_point(&self.problem, q, &mut v)?;
-        self.q = v;
+        // Into the scratch start first: a refused pose leaves θ_old as it was.
+        crate::solver::initial_point(&self.problem, q, &mut self.start)?;
+        std::mem::swap(&mut self.q, &mut self.start);
+        self.has_older = false;
         Ok(())
     }
 

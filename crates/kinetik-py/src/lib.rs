@@ -349,13 +349,21 @@ impl Job {
         Ok((p, ids, smooth, s, SolveReport::default()))
     }
 
-    fn solve_row(&self, st: &mut State, i: usize, q0: &[f64], guesses: &[&[f64]]) -> Result<Row, String> {
+    /// Row i from `q0`, eq. 23's reference (tracking only) at `reference`.
+    fn solve_row(
+        &self,
+        st: &mut State,
+        i: usize,
+        q0: &[f64],
+        reference: &[f64],
+        guesses: &[&[f64]],
+    ) -> Result<Row, String> {
         let (p, ids, smooth, s, report) = st;
         for (id, t) in ids.iter().zip(&self.targets[i]) {
             p.set_goal_target(*id, *t).map_err(|e| format!("targets[{i}]: {e}"))?;
         }
         if let Some(id) = smooth {
-            p.set_regularization_reference(*id, q0).map_err(|e| e.to_string())?;
+            p.set_regularization_reference(*id, reference).map_err(|e| e.to_string())?;
         }
         let t0 = Instant::now();
         s.solve_with_guesses(p, guesses, q0, report).map_err(|e| e.to_string())?;
@@ -387,7 +395,8 @@ impl Job {
         match &self.init {
             Init::Previous => {
                 // As `kinetik solve --init previous`: the first (cold) row settles past the goal
-                // tolerance; every row starts from the one before.
+                // tolerance; every row starts from the start the two before predict
+                // (`kinetik::predicted_start`), eq. 23 towards the one before.
                 let mut first = self.config.clone();
                 if let Some(o) = first.options.as_mut() {
                     o.goal_tolerance = None;
@@ -395,10 +404,15 @@ impl Job {
                 let mut st0 = self.state(&first, true)?;
                 let mut st = self.state(&self.config, true)?;
                 let mut q = self.rig.zero_pose();
+                let (mut older, mut start): (Option<Vec<f64>>, Vec<f64>) = (None, q.clone());
                 let mut out = Vec::with_capacity(self.targets.len());
                 for i in 0..self.targets.len() {
-                    let r = self.solve_row(if i == 0 { &mut st0 } else { &mut st }, i, &q, &[])?;
-                    q.clone_from(&r.q);
+                    match &older {
+                        Some(o) => kinetik::predicted_start(&q, o, &mut start),
+                        None => start.clone_from(&q),
+                    }
+                    let r = self.solve_row(if i == 0 { &mut st0 } else { &mut st }, i, &start, &q, &[])?;
+                    older = Some(std::mem::replace(&mut q, r.q.clone()));
                     out.push(r);
                 }
                 Ok(out)
@@ -411,7 +425,7 @@ impl Job {
                 || self.state(&self.config, false),
                 |st, i, guess| {
                     let st = st.as_mut().map_err(|e| e.clone())?;
-                    let mut r = self.solve_row(st, i, q0, guess.starts())?;
+                    let mut r = self.solve_row(st, i, q0, q0, guess.starts())?;
                     r.solve_ns += guess.search.as_nanos() as u64; // the search is part of the solve
                     Ok(r)
                 },
@@ -428,7 +442,7 @@ impl Job {
             self.threads,
             || self.state(&self.config, false),
             |st, i, _| match st {
-                Ok(st) => self.solve_row(st, i, start(i), &[]),
+                Ok(st) => self.solve_row(st, i, start(i), start(i), &[]),
                 Err(e) => Err(e.clone()),
             },
         )
