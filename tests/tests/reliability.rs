@@ -497,3 +497,41 @@ fn every_kind_is_a_candidate() {
         assert!(names.contains(&k), "{k} is not in candidates()");
     }
 }
+
+/// Regression (CI, 2026-12-22): proptest's minimal case of `degenerate_problems_keep_the_promises`
+/// where CCD's final cost came out one ulp above the initial one (1.2500734077428893e-3 →
+/// …896e-3): a chain whose second and third joints are frozen, a weak position goal at the
+/// origin and a soft limit. A sweep's substeps accept on their own running costs; the sweep's
+/// exact cost must not be above its start's.
+#[test]
+fn a_sweep_below_rounding_does_not_raise_the_cost() {
+    let at = |x: f64, y: f64| Isometry3::from_parts(Translation3::new(x, y, 0.0), UnitQuaternion::identity());
+    let rig = RigBuilder::new("l0")
+        .joint(
+            JointSpec::new("j0", "l0", "l1", JointKind::revolute(Vector3::z()))
+                .origin(at(0.0, 0.0))
+                .limits(-0.8195988030469329, 1.0907234506027004),
+        )
+        .joint(
+            JointSpec::new("j1", "l1", "l2", JointKind::prismatic(Vector3::z()))
+                .origin(at(10.0, 0.0))
+                .limits(-1.4413605129156326, -1.4413605129156326),
+        )
+        .joint(
+            JointSpec::new("j2", "l2", "l3", JointKind::revolute(Vector3::x()))
+                .origin(at(0.12908249516878292, 0.5757677067723087))
+                .limits(-0.986187626188328, -0.986187626188328),
+        )
+        .build()
+        .unwrap();
+    let e = Extras {
+        goal_kind: 0,
+        goal_weight: 1e-5,
+        reg_weight: None,
+        penalty_mu: Some(100.0),
+        prior_weight: None,
+        tool: false,
+    };
+    let p = build_problem(&rig, target_frame([0.0; 3], 0.0, [0.0; 3]), &e);
+    solve_all(&p, &[0.0; 3], 2);
+}

@@ -88,6 +88,8 @@ pub struct Ccd {
 #[derive(Debug, Clone, Default)]
 struct Scratch {
     q: Vec<f64>,
+    /// θ at the sweep's start, kept in case the sweep's exact cost comes out above it.
+    before: Vec<f64>,
     /// Link frames: FK at the sweep start, updated on the fly (root-to-tip) or for the
     /// joints changed (tip-to-root).
     kin: Kinematics,
@@ -610,6 +612,8 @@ impl<F: FnMut(&SubstepInfo<'_>)> Method for Traced<'_, F> {
         ccd.setup(problem);
         ccd.s.q.clear();
         ccd.s.q.resize(problem.dof(), 0.0);
+        ccd.s.before.clear();
+        ccd.s.before.resize(problem.dof(), 0.0);
         problem.check(&ccd.s.q, ccd.ws.as_ref().expect("workspace made in setup"))
     }
 
@@ -632,10 +636,19 @@ impl<F: FnMut(&SubstepInfo<'_>)> Method for Traced<'_, F> {
     fn next_iter(&mut self, p: &mut Counted<'_>, f: f64) -> Next {
         let ccd = &mut *self.ccd;
         ccd.s.sweep += 1;
+        ccd.s.before.copy_from_slice(&ccd.s.q);
         let (step2, evals) = ccd.sweep(p.problem(), ccd.s.sweep, f, &mut self.trace);
         p.count_residuals(evals);
         let ws = ccd.ws.as_mut().expect("workspace made in setup");
         let cost = p.evaluate(&ccd.s.q, ws, false);
+        if cost > f {
+            // The substeps accept on their own running costs; where their decreases are below
+            // rounding, the sweep's exact cost can come out an ulp above f (seen with a frozen
+            // chain and a soft limit). Then the sweep made no progress: keep its start.
+            ccd.s.q.copy_from_slice(&ccd.s.before);
+            let cost = p.evaluate(&ccd.s.q, ws, false);
+            return Next::Stalled(StepRecord { cost, step_norm: 0.0, gradient_norm: f64::NAN, damping: 0.0 });
+        }
         Next::Moved(StepRecord { cost, step_norm: step2.sqrt(), gradient_norm: f64::NAN, damping: 0.0 })
     }
 

@@ -90,6 +90,10 @@ pub(crate) fn gap_at_least(gap_squared: f64, t: f64) -> bool {
     if t > 0.0 { gap_squared >= t * t } else { gap_squared > 0.0 }
 }
 
+/// How far above the caller's bound a box or cylinder search must find its own lower bound
+/// before it stops early (see `capsule_obstacle_below`), relative to 1 + |bound|.
+const EARLY_STOP_MARGIN: f64 = 1e-12;
+
 /// Slack added to a bounding box's half extents so that rounding in the boxes and in the
 /// distances they bound cannot make a skipped pair nearer than its bound: an absolute nanometre
 /// and a relative 1e-12 of the coordinates.
@@ -334,7 +338,14 @@ pub fn capsule_obstacle_below(c: &Capsule, o: &Obstacle, above: f64) -> Approach
                 let distance = above.max(gap_squared.sqrt() - c.radius);
                 return Approach { distance, point_a: c.a, point_b: c.a, normal: Vector3::zeros() };
             }
-            let (phi, grad, t) = minimise_along(&la, &lb, above + c.radius, |p| sdf(&o.shape, p));
+            // The search may stop once its lower bound reaches `above`, but that bound is one
+            // only up to rounding: a pair within an ulp of `above` (two links pressed equally
+            // deep into one box) could stop there and lose a tie it wins exactly, so
+            // `clearance` would name another pair than the exhaustive minimum (found by
+            // `broad_phase.rs`). A margin far above rounding keeps such pairs searching to the
+            // end, which gives the same bits as a search without a bound.
+            let stop = above + c.radius + EARLY_STOP_MARGIN * (1.0 + above.abs());
+            let (phi, grad, t) = minimise_along(&la, &lb, stop, |p| sdf(&o.shape, p));
             let p = lerp(&c.a, &c.b, t);
             Approach { distance: phi - c.radius, point_a: p, point_b: p, normal: -(o.pose.rotation * grad) }
         }
