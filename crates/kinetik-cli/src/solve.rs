@@ -482,11 +482,11 @@ pub fn solve(a: &SolveArgs) -> Result<(), CliError> {
     let (mut times, mut solved, mut index) = (Vec::new(), 0usize, 0usize);
     let mut st = make_state();
     let mut ticker = crate::progress::Ticker::new("rows", None);
+    // Tracking: the pose before the last row's solution, and the predicted start.
+    let (mut older, mut predicted): (Option<Vec<f64>>, Vec<f64>) = (None, Vec::new());
     // A track's first row is solved cold, and is where a jump is expected anyway: it runs past
     // the goal tolerance until the whole cost settles, so that the rest pull and eq. 23 do not
     // move the posture over the next frames instead (docs/benchmarks.md, "Tracking").
-    // Tracking: the row before the last one's solution, and the predicted start.
-    let (mut older, mut predicted): (Option<Vec<f64>>, Vec<f64>) = (None, Vec::new());
     let mut first = tracking.then(|| {
         let mut c = config.clone();
         if let Some(o) = c.options.as_mut() {

@@ -57,8 +57,9 @@ pub struct Tracker<S> {
     solver: S,
     smoothing: Option<TermId>,
     q: Vec<f64>,
-    /// The solution before θ_old (valid once two frames are solved since the start or the
-    /// last reset), and the start [`step`](Self::step) predicts from the two.
+    /// The pose before θ_old (the start or the last reset's pose, then the frame before; valid
+    /// once a frame is solved since either), and the start [`step`](Self::step) predicts from
+    /// the two.
     older: Vec<f64>,
     has_older: bool,
     start: Vec<f64>,
@@ -116,10 +117,10 @@ impl<S: Solver> Tracker<S> {
         self
     }
 
-    /// Solves the current frame, from the start the last two frames predict
-    /// ([`predicted_start`]; θ_old before two frames are solved, after a
-    /// [`reset`](Self::reset), or with [`with_prediction(false)`](Self::with_prediction)), and
-    /// makes the result the new θ_old.
+    /// Solves the current frame, from the start θ_old and the pose before it predict
+    /// ([`predicted_start`]; θ_old for the first frame after `new` or a [`reset`](Self::reset),
+    /// or with [`with_prediction(false)`](Self::with_prediction)), and makes the result the new
+    /// θ_old.
     pub fn step(&mut self) -> Result<&SolveReport> {
         if self.predict && self.has_older {
             predicted_start(&self.q, &self.older, &mut self.start);

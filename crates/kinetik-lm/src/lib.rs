@@ -69,8 +69,9 @@ pub struct LmOptions {
     /// regularisation leaves a curved valley of near-exact solutions (a retarget's pinned legs,
     /// whose null space only a faint pull towards the clip decides): there the plain step
     /// leaves the valley to second order, is rejected or shortened, and LM crawls. Where goals
-    /// alone decide the answer it only costs. Default off; `kinetik retarget` turns it on
-    /// (docs/benchmarks.md, "Retargeting a real clip").
+    /// alone decide the answer it only costs. Default off: on the real retarget clip it paid
+    /// from the previous frame's solution but not from the retarget's predicted start, except
+    /// under very weak pulls (docs/benchmarks.md, "Retargeting a real clip").
     pub geodesic_acceleration: bool,
 }
 
