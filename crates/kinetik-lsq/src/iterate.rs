@@ -99,8 +99,13 @@ impl LsqBuffers {
     /// `‖trial − q‖`, where an angle that wraps counts its move less whole turns (the trial
     /// was brought into the bounds by them: `Bounds::project`).
     pub fn step_norm(&self, bounds: &kinetik_core::Bounds) -> f64 {
+        // Within half a turn the rounding is to zero turns: the common case skips libm's round.
         let turns = |i: usize, d: f64| {
-            if bounds.wraps(i) { d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round() } else { d }
+            if d.abs() > std::f64::consts::PI && bounds.wraps(i) {
+                d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round()
+            } else {
+                d
+            }
         };
         self.q.iter().zip(&self.trial).enumerate().map(|(i, (a, b))| turns(i, b - a).powi(2)).sum::<f64>().sqrt()
     }
