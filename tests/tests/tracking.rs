@@ -177,6 +177,42 @@ fn reset_and_problem_mut_between_frames() {
     assert!(r.max_position_error() < 1e-6 && r.max_rotation_error() < 1e-6, "{}", r.brief());
 }
 
+/// `Tracker::with_smoothing_weights`: eq. 23 with one weight per parameter. From the frame's
+/// solution the cost is `Σ εᵢ (θᵢ − θ_old,i)²` alone, computed here by hand with two weights a
+/// thousand times apart (a scalar ε would weigh both moves alike); bad weights are refused.
+#[test]
+fn per_parameter_smoothing_weighs_each_parameter_by_its_own_weight() {
+    let rig = rigs::two_limb(1.0, 0.5).unwrap();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let (q0, q1) = ([0.3, 0.8], [0.5, 0.6]);
+    let at = |q: &[f64]| Point3::from(kinetik::kinematics::link_pose(&rig, tip, q).unwrap().translation.vector);
+    let problem = || {
+        let mut p = Problem::new(rig.clone());
+        let g = p.add_goal(Goal::position(tip, at(&q0))).unwrap();
+        (p, g)
+    };
+    let w = [1e-7, 1e-10];
+    let lm = kinetik::lm::LevenbergMarquardt::default;
+    let (p, g) = problem();
+    let mut tr = Tracker::with_smoothing_weights(p, lm(), &q0, w.to_vec()).unwrap();
+    tr.step().unwrap();
+    let last = tr.q().to_vec();
+    tr.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
+    let r = tr.step_from(&q1).unwrap().clone();
+    let expected = w[0] * (r.q[0] - last[0]).powi(2) + w[1] * (r.q[1] - last[1]).powi(2);
+    assert!((r.final_cost - expected).abs() < 1e-3 * expected, "cost {:e}, Σ εᵢ Δθᵢ² = {expected:e}", r.final_cost);
+    let scalar = w[0] * ((r.q[0] - last[0]).powi(2) + (r.q[1] - last[1]).powi(2));
+    assert!((r.final_cost - scalar).abs() > 0.1 * scalar, "the second weight counts: {:e} vs {scalar:e}", r.final_cost);
+    // All zero: no term (the cost at the solution is the goal's alone, zero).
+    let mut none = Tracker::with_smoothing_weights(problem().0, lm(), &q0, vec![0.0, 0.0]).unwrap();
+    none.step().unwrap();
+    none.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
+    assert!(none.step_from(&q1).unwrap().final_cost < 1e-20);
+    for bad in [vec![-1.0, 0.0], vec![f64::NAN, 0.0], vec![1.0], vec![1.0, 1.0, 1.0]] {
+        assert!(Tracker::with_smoothing_weights(problem().0, lm(), &q0, bad.clone()).is_err(), "{bad:?} accepted");
+    }
+}
+
 /// `Tracker::step_from`: the frame starts where the caller says, while eq. 23's reference stays
 /// the last frame's solution. Two-limb arm (a = 1, b = 0.5), smoothing ε: from the exact
 /// solution q₁ of the new target, the solve ends there (its goal residual is zero and ε is too

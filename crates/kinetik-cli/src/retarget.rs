@@ -225,7 +225,7 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
         }
     }
 
-    // The problem: pins, the pull towards the clip, and the Tracker's smoothing.
+    // The problem: pins and the pull towards the clip; the Tracker adds eq. 23's smoothing.
     let mut problem = Problem::new(rig.clone());
     let goals = pins
         .iter()
@@ -244,12 +244,11 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
         .collect();
     let smooth = weights.iter().map(|w| SMOOTHING * w).collect();
     let follow = problem.add_term(Regularization::new(weights, clip[0].clone()))?;
-    let smoothing = problem.add_term(Regularization::new(smooth, clip[0].clone()))?;
     let options =
         SolverOptions { max_iterations: a.max_iters, cost_decrease_tolerance: FRAME_DECREASE, ..Default::default() };
     // A clip is tracked frame to frame: no restarts, no jumps to other branches.
     let solver = kind.build(&SolverConfig { options: Some(options), restarts: RestartOptions::off() })?;
-    let mut tracker = Tracker::new(problem, solver, &clip[0], 0.0)?;
+    let mut tracker = Tracker::with_smoothing_weights(problem, solver, &clip[0], smooth)?;
 
     let mut out = Vec::with_capacity(clip.len());
     let (mut start, mut last) = (clip[0].clone(), clip[0].clone());
@@ -259,7 +258,6 @@ pub fn retarget(a: &RetargetArgs) -> Result<(), CliError> {
         ticker.add(1);
         tracker.problem_mut().set_regularization_reference(follow, q)?;
         last.copy_from_slice(tracker.q());
-        tracker.problem_mut().set_regularization_reference(smoothing, &last)?;
         for (p, g) in goals.iter().enumerate() {
             tracker.set_target(*g, Isometry3::translation(targets[f][p].x, targets[f][p].y, targets[f][p].z))?;
         }

@@ -71,16 +71,29 @@ impl<S: Solver> Tracker<S> {
     /// Tracks `problem` with `solver` from the pose `q0` (brought into the bounds), adding the
     /// regulariser `ε‖θ − θ_old‖²` with ε = `smoothing` (none if 0). A small ε (1e-4 to 1e-2)
     /// trades a little accuracy for continuity; see `docs/design.md` ("Tracking").
-    pub fn new(mut problem: Problem, solver: S, q0: &[f64], smoothing: f64) -> Result<Self> {
+    pub fn new(problem: Problem, solver: S, q0: &[f64], smoothing: f64) -> Result<Self> {
+        crate::error::check_weight(|| "tracker smoothing".into(), smoothing)?;
+        let n = problem.rig().dof();
+        Self::with_smoothing_weights(problem, solver, q0, vec![smoothing; n])
+    }
+
+    /// [`new`](Self::new) with one smoothing weight per parameter: eq. 23 as
+    /// `Σ εᵢ (θᵢ − θ_old,i)²`, for parameters of different units (a retarget's root position in
+    /// the clip's length unit beside its joint angles). No term if every εᵢ is 0; a weight that
+    /// is negative or not finite, or a length other than the rig's dof, is an error.
+    pub fn with_smoothing_weights(mut problem: Problem, solver: S, q0: &[f64], smoothing: Vec<f64>) -> Result<Self> {
         // Frame to frame, an angle must not jump a turn where its target crosses the limit:
         // a tracked joint stops at its limits, whatever the terms (docs/design.md, "Whole turns").
         problem.set_wrapping(false);
         let mut q = Vec::new();
         crate::solver::initial_point(&problem, q0, &mut q)?;
-        let smoothing = if smoothing > 0.0 {
-            Some(problem.add_term(Regularization::toward(q.clone(), smoothing))?)
+        for (i, &w) in smoothing.iter().enumerate() {
+            crate::error::check_weight(|| format!("tracker smoothing weight {i}"), w)?;
+        }
+        let smoothing = if smoothing.iter().any(|&w| w > 0.0) {
+            // The term checks the length against the rig's.
+            Some(problem.add_term(Regularization::new(smoothing, q.clone()))?)
         } else {
-            crate::error::check_weight(|| "tracker smoothing".into(), smoothing)?;
             None
         };
         let n = q.len();
