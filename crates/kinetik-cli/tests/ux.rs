@@ -16,7 +16,13 @@ fn run_with_stdin(args: &[&str], input: &str) -> std::process::Output {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    match child.stdin.take().unwrap().write_all(input.as_bytes()) {
+        Ok(()) => {}
+        // A run that refuses its arguments exits without reading its input: the pipe may close
+        // before (or while) the input is written (CI saw it, 2026-12-22).
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => panic!("writing the child's stdin: {e}"),
+    }
     child.wait_with_output().unwrap()
 }
 
@@ -45,8 +51,10 @@ fn dash_means_stdin_and_stdout() {
         strip(&std::fs::read_to_string(&o).unwrap()),
         "stdin/stdout and files differ (solve_ns aside)"
     );
-    // Standard input is read once: two inputs cannot both be `-`.
-    let out = run_with_stdin(&["solve", "--rig", "panda", "--targets", "-", "--init", "-", "--out", "-"], targets);
+    // Standard input is read once: two inputs cannot both be `-`. The refusal comes before any
+    // input is read: an input larger than a pipe's buffer makes the closed pipe certain.
+    let big = format!("{targets}{}", "0.3,0.1,0.5,0,1,0,0\n".repeat(50_000));
+    let out = run_with_stdin(&["solve", "--rig", "panda", "--targets", "-", "--init", "-", "--out", "-"], &big);
     assert_eq!(out.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("standard input"),
