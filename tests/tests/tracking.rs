@@ -208,7 +208,7 @@ fn per_parameter_smoothing_weighs_each_parameter_by_its_own_weight() {
     none.step().unwrap();
     none.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
     assert!(none.step_from(&q1).unwrap().final_cost < 1e-20);
-    for bad in [vec![-1.0, 0.0], vec![f64::NAN, 0.0], vec![1.0], vec![1.0, 1.0, 1.0]] {
+    for bad in [vec![-1.0, 0.0], vec![f64::NAN, 0.0], vec![1.0], vec![0.0], vec![1.0, 1.0, 1.0]] {
         assert!(Tracker::with_smoothing_weights(problem().0, lm(), &q0, bad.clone()).is_err(), "{bad:?} accepted");
     }
 }

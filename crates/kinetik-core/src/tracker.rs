@@ -87,11 +87,17 @@ impl<S: Solver> Tracker<S> {
         problem.set_wrapping(false);
         let mut q = Vec::new();
         crate::solver::initial_point(&problem, q0, &mut q)?;
+        if smoothing.len() != q.len() {
+            return Err(crate::Error::WrongLength {
+                what: "tracker smoothing weights".into(),
+                expected: q.len(),
+                got: smoothing.len(),
+            });
+        }
         for (i, &w) in smoothing.iter().enumerate() {
             crate::error::check_weight(|| format!("tracker smoothing weight {i}"), w)?;
         }
         let smoothing = if smoothing.iter().any(|&w| w > 0.0) {
-            // The term checks the length against the rig's.
             Some(problem.add_term(Regularization::new(smoothing, q.clone()))?)
         } else {
             None
