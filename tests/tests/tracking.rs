@@ -177,39 +177,44 @@ fn reset_and_problem_mut_between_frames() {
     assert!(r.max_position_error() < 1e-6 && r.max_rotation_error() < 1e-6, "{}", r.brief());
 }
 
+/// The two-limb arm (a = 1, b = 0.5) with a position goal at its tip's place at q₀ = (0.3, 0.8),
+/// and the next frame's target: the tip at q₁ = (0.5, 0.6), so q₁ solves it exactly.
+fn two_limb_frames() -> (Problem, kinetik::GoalId, [f64; 2], [f64; 2], Isometry3<f64>) {
+    let rig = rigs::two_limb(1.0, 0.5).unwrap();
+    let tip = rig.link_id(rigs::TIP).unwrap();
+    let (q0, q1) = ([0.3, 0.8], [0.5, 0.6]);
+    let at = |q: &[f64]| Point3::from(kinetik::kinematics::link_pose(&rig, tip, q).unwrap().translation.vector);
+    let mut p = Problem::new(rig.clone());
+    let g = p.add_goal(Goal::position(tip, at(&q0))).unwrap();
+    let next = Isometry3::from_parts(at(&q1).coords.into(), Default::default());
+    (p, g, q0, q1, next)
+}
+
 /// `Tracker::with_smoothing_weights`: eq. 23 with one weight per parameter. From the frame's
 /// solution the cost is `Σ εᵢ (θᵢ − θ_old,i)²` alone, computed here by hand with two weights a
 /// thousand times apart (a scalar ε would weigh both moves alike); bad weights are refused.
 #[test]
 fn per_parameter_smoothing_weighs_each_parameter_by_its_own_weight() {
-    let rig = rigs::two_limb(1.0, 0.5).unwrap();
-    let tip = rig.link_id(rigs::TIP).unwrap();
-    let (q0, q1) = ([0.3, 0.8], [0.5, 0.6]);
-    let at = |q: &[f64]| Point3::from(kinetik::kinematics::link_pose(&rig, tip, q).unwrap().translation.vector);
-    let problem = || {
-        let mut p = Problem::new(rig.clone());
-        let g = p.add_goal(Goal::position(tip, at(&q0))).unwrap();
-        (p, g)
-    };
+    let problem = || two_limb_frames().0;
+    let (p, g, q0, q1, next) = two_limb_frames();
     let w = [1e-7, 1e-10];
     let lm = kinetik::lm::LevenbergMarquardt::default;
-    let (p, g) = problem();
     let mut tr = Tracker::with_smoothing_weights(p, lm(), &q0, w.to_vec()).unwrap();
     tr.step().unwrap();
     let last = tr.q().to_vec();
-    tr.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
+    tr.set_target(g, next).unwrap();
     let r = tr.step_from(&q1).unwrap().clone();
     let expected = w[0] * (r.q[0] - last[0]).powi(2) + w[1] * (r.q[1] - last[1]).powi(2);
     assert!((r.final_cost - expected).abs() < 1e-3 * expected, "cost {:e}, Σ εᵢ Δθᵢ² = {expected:e}", r.final_cost);
     let scalar = w[0] * ((r.q[0] - last[0]).powi(2) + (r.q[1] - last[1]).powi(2));
     assert!((r.final_cost - scalar).abs() > 0.1 * scalar, "the second weight counts: {:e} vs {scalar:e}", r.final_cost);
     // All zero: no term (the cost at the solution is the goal's alone, zero).
-    let mut none = Tracker::with_smoothing_weights(problem().0, lm(), &q0, vec![0.0, 0.0]).unwrap();
+    let mut none = Tracker::with_smoothing_weights(problem(), lm(), &q0, vec![0.0, 0.0]).unwrap();
     none.step().unwrap();
-    none.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
+    none.set_target(g, next).unwrap();
     assert!(none.step_from(&q1).unwrap().final_cost < 1e-20);
     for bad in [vec![-1.0, 0.0], vec![f64::NAN, 0.0], vec![1.0], vec![0.0], vec![1.0, 1.0, 1.0]] {
-        assert!(Tracker::with_smoothing_weights(problem().0, lm(), &q0, bad.clone()).is_err(), "{bad:?} accepted");
+        assert!(Tracker::with_smoothing_weights(problem(), lm(), &q0, bad.clone()).is_err(), "{bad:?} accepted");
     }
 }
 
@@ -220,18 +225,13 @@ fn per_parameter_smoothing_weighs_each_parameter_by_its_own_weight() {
 /// computed here by hand. Were the reference the start, the cost would be 0.
 #[test]
 fn step_from_starts_where_told_and_smooths_towards_the_last_frame() {
-    let rig = rigs::two_limb(1.0, 0.5).unwrap();
-    let tip = rig.link_id(rigs::TIP).unwrap();
-    let (q0, q1) = ([0.3, 0.8], [0.5, 0.6]);
-    let at = |q: &[f64]| Point3::from(kinetik::kinematics::link_pose(&rig, tip, q).unwrap().translation.vector);
-    let mut p = Problem::new(rig.clone());
-    let g = p.add_goal(Goal::position(tip, at(&q0))).unwrap();
+    let (p, g, q0, q1, next) = two_limb_frames();
     let eps = 1e-10;
     let mut tr = Tracker::new(p, kinetik::lm::LevenbergMarquardt::default(), &q0, eps).unwrap();
     tr.step().unwrap();
     let last = tr.q().to_vec();
     assert!((last[0] - q0[0]).abs() < 1e-6 && (last[1] - q0[1]).abs() < 1e-6, "{last:?}");
-    tr.set_target(g, Isometry3::from_parts(at(&q1).coords.into(), Default::default())).unwrap();
+    tr.set_target(g, next).unwrap();
     let r = tr.step_from(&q1).unwrap().clone();
     for (k, (got, want)) in r.q.iter().zip(q1).enumerate() {
         assert!((got - want).abs() < 1e-6, "θ[{k}] = {got}, started at the solution {want}");
